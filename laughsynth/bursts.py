@@ -35,6 +35,7 @@ import numpy as np
 
 from .errors import InputError
 from .phonemes import BURST_ONSETS, PHONEME_INDEX, VOCALIC
+from .timeline import time_span
 from .transcript import Transcript
 
 #: A silence at least this long (seconds) ends a bout.
@@ -204,7 +205,9 @@ def laughter_activity(transcript: Transcript, fps: float, n_frames: int,
     times = np.arange(int(n_frames)) / float(fps)
     active = np.zeros(times.shape)
     for episode in laughter_episodes(transcript, min_silence_s):
-        active[(times >= episode.segments[0].start) & (times < episode.segments[-1].end)] = 1.0
+        # bisection on the frame grid: the cost grows with the frames, not episodes x frames
+        active[time_span(times, episode.segments[0].start, episode.segments[-1].end,
+                         ordered=True)] = 1.0
     return active
 
 

@@ -46,12 +46,15 @@ def false_position(func, low: float, high: float, f_low: float) -> float:
     -------
     float
         A point of [low, high] where ``func`` is 0, or the bracket end with the smaller
-        ``|func|`` once the bracket is narrower than :data:`BRACKET_TOLERANCE` or a value is
-        below :data:`VALUE_TOLERANCE`.
+        ``|func|`` once the bracket is narrower than :data:`BRACKET_TOLERANCE` (or two float
+        spacings at the bracket, when wider) or a value is below :data:`VALUE_TOLERANCE`.
     """
     f_high = float(func(np.array([high]))[0])
     if f_high == 0.0:
         return high
+    # Far from 0 (an episode an hour into a render) neighbouring floats lie further apart than
+    # BRACKET_TOLERANCE: two of their spacings is the narrowest bracket there can be.
+    tolerance = max(BRACKET_TOLERANCE, 2.0 * math.ulp(max(abs(low), abs(high))))
     side = 0
     for _ in range(MAX_ITERATIONS):
         mid = (low * f_high - high * f_low) / (f_high - f_low)
@@ -70,7 +73,7 @@ def false_position(func, low: float, high: float, f_low: float) -> float:
             if side == 1:
                 f_low *= 0.5
             side = 1
-        if high - low < BRACKET_TOLERANCE or abs(f_mid) < VALUE_TOLERANCE:
+        if high - low < tolerance or abs(f_mid) < VALUE_TOLERANCE:
             break
     return low if abs(f_low) <= abs(f_high) else high
 

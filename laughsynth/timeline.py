@@ -30,6 +30,35 @@ def frame_times(n_frames: int, fps: float, start_frame: int = 0) -> np.ndarray:
     return (start_frame + np.arange(n_frames)) / float(fps)
 
 
+def time_span(times_s: np.ndarray, start_s: float, stop_s: float, *, closed: bool = False,
+              ordered: bool | None = None):
+    """Where ``start_s <= times_s < stop_s`` (``<= stop_s`` when ``closed``): an index for
+    ``times_s``.
+
+    A slice found by bisection when the times are in increasing order (a frame grid), so that
+    something living on a few frames of a long render costs those frames only; an index array
+    otherwise. ``ordered``: whether ``times_s`` is non-decreasing, when the caller knows
+    (None: checked, one pass over the times).
+    """
+    times_s = np.asarray(times_s, dtype=float)
+    if ordered is None:
+        ordered = is_ordered(times_s)
+    if not ordered:
+        inside = (times_s >= start_s) & ((times_s <= stop_s) if closed else (times_s < stop_s))
+        return np.flatnonzero(inside)
+    first = int(np.searchsorted(times_s, start_s, side="left"))
+    last = int(np.searchsorted(times_s, stop_s, side="right" if closed else "left"))
+    return slice(first, max(first, last))
+
+
+def is_ordered(times_s: np.ndarray) -> bool:
+    """``times_s`` (1-D) is non-decreasing, NaN-free: :func:`time_span` may bisect it."""
+    times_s = np.asarray(times_s, dtype=float)
+    if times_s.ndim != 1:
+        return False
+    return bool(times_s.size < 2 or np.all(times_s[1:] >= times_s[:-1]))
+
+
 def n_frames_for(duration_s: float, fps: float) -> int:
     """Frames needed to cover ``duration_s`` seconds, the frame at the very end included."""
     return int(np.floor(duration_s * fps + 1e-9)) + 1

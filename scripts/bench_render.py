@@ -1,24 +1,37 @@
-"""Render speed next to its unavoidable costs, measured in one run on the same file.
+"""Render cost against its true floor, and peak memory, on short and hour-long inputs.
 
-Prints the ratios of the issue "Render a laugh end to end" (targets <= 2.0 and <= 4.0):
+    python scripts/bench_render.py [--cases 60s,1h,1h800,44k] [--repeat 3] [--memory-only]
 
-1. in-process ``laughsynth.render(...)`` time / the cost it cannot avoid: reading the audio
-   (soundfile) and computing its pitch and intensity (Parselmouth, the render's settings:
-   10 ms step, 75-1000 Hz); printed also with ``Animation.save`` (three files) included;
-2. wall time of the ``laughsynth render`` process (which also writes the files) / a bare
-   ``python -c "import numpy, soundfile, parselmouth"`` process.
+The **floor** is what no render can avoid: reading the audio (soundfile, as float64 mono),
+resampling it to 16 kHz (soxr, the render's quality; nothing to do for a 16 kHz file) and Praat's
+pitch and intensity at 16 kHz with the render's settings (10 ms step, 75-1000 Hz). For each case
+the script times, interleaved in one run (floor, render, render + save, floor, ...), the fastest
+of ``--repeat`` runs of each (slower runs measure other load on the machine, not the code):
 
-Each figure is the fastest of ``--repeat`` runs (as ``timeit`` advises: slower runs measure
-other load on the machine, not the code). Usage::
+* ``render / floor`` (``laughsynth.render``) and ``render+save / floor`` (``Animation.save``:
+  ``.fap``, ``.bap``, ``.wav``);
+* the peak resident memory (``ru_maxrss``) of a fresh process that does the floor, one that
+  renders, and one that renders and saves (one run each: memory does not depend on the load);
+* for the 44.1 kHz case, the render+save process's peak memory per audio minute: the slope
+  between a 1-minute and a ``--minutes-44k`` input of the same laugh (what a longer input adds).
 
-    python scripts/bench_render.py [--audio A --transcript T] [--repeat 5] [--tile N]
+Cases (all made from the example laugh, ``corpora/example``, tiled):
 
-``--tile N`` repeats the example laugh N times (audio and transcript) to time a longer input.
+* ``60s``: 15 tiles, one laugh of 62.5 s at 16 kHz;
+* ``1h``: 863 tiles back to back (60.0 minutes at 16 kHz): one laugh, one rhythmic episode;
+* ``1h800``: 800 tiles, each followed by 0.5 s of silence (62.2 minutes at 16 kHz): 800 separate
+  laughs (episodes), the input whose cost used to grow with the square of its length;
+* ``44k``: the example resampled to 44.1 kHz, tiled to ``--minutes-44k`` minutes (memory).
+
+Last, the wall time of a ``laughsynth render`` process on the example laugh against a bare
+``python -c "import numpy, soundfile, parselmouth"`` process, interleaved, fastest of
+``--repeat-cli``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import subprocess
 import sys
 import tempfile
@@ -27,93 +40,193 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "corpora" / "example"
+TARGET_RATE = 16000
+#: HTK .lab times are in units of 100 ns.
+LAB_UNITS = 10_000_000
 
 
-def _tiled(audio: Path, transcript: Path, n: int, out: Path) -> tuple[Path, Path]:
+def _example():
+    import soundfile
+
+    samples, rate = soundfile.read(str(EXAMPLE / "laugh.wav"), dtype="int16")
+    lines = [line.split() for line in (EXAMPLE / "laugh.lab").read_text().splitlines()
+             if line.strip()]
+    return samples, rate, [(int(a), int(b), label) for a, b, label in lines]
+
+
+def make_input(out: Path, name: str, tiles: int, gap_s: float = 0.0, rate: int | None = None
+               ) -> tuple[Path, Path, float]:
+    """``tiles`` copies of the example laugh, each followed by ``gap_s`` seconds of silence, at
+    ``rate`` Hz (default the example's own), as ``name.wav`` (16-bit PCM) and ``name.lab``.
+
+    Returns the two paths and the duration in seconds.
+    """
     import numpy as np
     import soundfile
 
-    from laughsynth.io.transcripts import read_transcript, write_lab
-    from laughsynth.transcript import Segment, Transcript
+    samples, own_rate, segments = _example()
+    rate = rate or own_rate
+    if rate != own_rate:
+        import soxr
 
-    samples, rate = soundfile.read(str(audio))
-    script = read_transcript(transcript)
-    duration = len(samples) / rate
-    segments = []
-    for k in range(n):
-        for s in script.fit_to_duration(duration).segments:
-            segments.append(Segment(s.start + k * duration, s.end + k * duration, s.phoneme,
-                                    s.inhaled, s.label))
-    wav, lab = out / "tiled.wav", out / "tiled.lab"
-    soundfile.write(str(wav), np.tile(samples, n), rate, subtype="PCM_16")
-    write_lab(lab, Transcript.from_segments(segments))
-    return wav, lab
+        floats = soxr.resample(samples.astype(np.float64) / 32768.0, own_rate, rate, "HQ")
+        samples = np.clip(np.rint(floats * 32767.0), -32768, 32767).astype(np.int16)
+    tile = np.concatenate([samples, np.zeros(int(round(gap_s * rate)), dtype=np.int16)])
+    wav, lab = out / f"{name}.wav", out / f"{name}.lab"
+    with soundfile.SoundFile(str(wav), "w", rate, 1, "PCM_16") as sound:
+        for _ in range(tiles):
+            sound.write(tile)
+    tile_units = tile.size * LAB_UNITS / rate
+    laugh_end = segments[-1][1]
+    with open(lab, "w") as handle:
+        for k in range(tiles):
+            offset = round(k * tile_units)
+            for start, end, label in segments:
+                handle.write(f"{offset + start} {offset + end} {label}\n")
+            gap_end = round((k + 1) * tile_units)
+            if gap_end > offset + laugh_end:
+                handle.write(f"{offset + laugh_end} {gap_end} sil\n")
+    return wav, lab, tiles * tile.size / rate
 
 
-def _best_time(fn, repeat: int) -> float:
-    times = []
+_FLOOR = """
+import numpy as np, soundfile, soxr, parselmouth
+def floor(path):
+    data, rate = soundfile.read(path, dtype="float64", always_2d=True)
+    samples = data[:, 0] if data.shape[1] == 1 else data.mean(axis=1)
+    del data
+    if rate != {rate}:
+        samples = soxr.resample(samples, rate, {rate}, quality="HQ")
+    sound = parselmouth.Sound(samples, sampling_frequency={rate})
+    sound.to_pitch_ac(time_step=0.01, pitch_floor=75.0, pitch_ceiling=1000.0,
+                      voicing_threshold=0.45)
+    sound.to_intensity(minimum_pitch=75.0, time_step=0.01)
+""".format(rate=TARGET_RATE)
+
+_CHILD = """
+import json, resource, sys, time, warnings
+warnings.simplefilter("ignore")
+{floor}
+mode, audio, transcript, out = sys.argv[1:5]
+start = time.perf_counter()
+if mode == "floor":
+    floor(audio)
+else:
+    import laughsynth
+    animation = laughsynth.render(audio, transcript)
+    if mode == "save":
+        animation.save(out)
+print(json.dumps({{"seconds": time.perf_counter() - start,
+                   "peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
+"""
+
+
+def peak_memory(mode: str, audio: Path, transcript: Path, out: Path) -> float:
+    """Peak resident memory (MiB) of a fresh process doing ``mode`` (floor, render, save)."""
+    code = _CHILD.format(floor=_FLOOR)
+    result = subprocess.run([sys.executable, "-c", code, mode, str(audio), str(transcript),
+                             str(out)], check=True, capture_output=True, text=True)
+    return json.loads(result.stdout.strip().splitlines()[-1])["peak_mib"]
+
+
+def interleaved(functions: dict, repeat: int) -> dict:
+    """The fastest of ``repeat`` runs of each function, the runs interleaved (seconds)."""
+    best = {name: float("inf") for name in functions}
     for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        for name, fn in functions.items():
+            start = time.perf_counter()
+            fn()
+            best[name] = min(best[name], time.perf_counter() - start)
+    return best
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--audio", type=Path, default=EXAMPLE / "laugh.wav")
-    parser.add_argument("--transcript", type=Path, default=EXAMPLE / "laugh.lab")
-    parser.add_argument("--repeat", type=int, default=9)
-    parser.add_argument("--tile", type=int, default=1)
-    args = parser.parse_args()
-
-    import parselmouth
-    import soundfile
+def time_case(audio: Path, transcript: Path, out: Path, repeat: int) -> dict:
+    import warnings
 
     import laughsynth
 
-    with tempfile.TemporaryDirectory() as tmp:
+    namespace: dict = {}
+    exec(_FLOOR, namespace)  # the same floor code the memory child runs
+    floor = namespace["floor"]
+
+    def render():
+        laughsynth.render(audio, transcript)
+
+    def render_and_save():
+        laughsynth.render(audio, transcript).save(out / "bench")
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        render_and_save()  # warm lazy imports and the model cache once
+        return interleaved({"floor": lambda: floor(str(audio)), "render": render,
+                            "render+save": render_and_save}, repeat)
+
+
+def cli_ratio(repeat: int, out: Path) -> dict:
+    cli = [sys.executable, "-m", "laughsynth.cli", "render", str(EXAMPLE / "laugh.wav"),
+           "--transcript", str(EXAMPLE / "laugh.lab"), "-o", str(out / "cli"), "--quiet"]
+    bare = [sys.executable, "-c", "import numpy, soundfile, parselmouth"]
+    subprocess.run(cli, check=True)  # warm the file cache
+    return interleaved({"cli": lambda: subprocess.run(cli, check=True),
+                        "bare": lambda: subprocess.run(bare, check=True)}, repeat)
+
+
+CASES = {
+    "60s": dict(tiles=15),
+    "1h": dict(tiles=863),
+    "1h800": dict(tiles=800, gap_s=0.5),
+}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", default="60s,1h,1h800,44k",
+                        help="comma-separated: 60s, 1h, 1h800, 44k, cli")
+    parser.add_argument("--repeat", type=int, default=3, help="timed runs of each (fastest)")
+    parser.add_argument("--repeat-cli", type=int, default=9)
+    parser.add_argument("--minutes-44k", type=float, default=20.0)
+    parser.add_argument("--memory-only", action="store_true", help="skip the timings")
+    args = parser.parse_args(argv)
+    cases = [c for c in args.cases.split(",") if c]
+    import laughsynth
+
+    print(f"laughsynth from {Path(laughsynth.__file__).parent}")
+    with tempfile.TemporaryDirectory(prefix="bench-render-") as tmp:
         tmp = Path(tmp)
-        audio, transcript = args.audio, args.transcript
-        if args.tile > 1:
-            audio, transcript = _tiled(audio, transcript, args.tile, tmp)
-        info = soundfile.info(str(audio))
-        rate, duration = info.samplerate, info.duration
+        rows = []
+        for case in [c for c in cases if c in CASES]:
+            audio, transcript, duration = make_input(tmp, case, **CASES[case])
+            times = {} if args.memory_only else time_case(audio, transcript, tmp, args.repeat)
+            memory = {mode: peak_memory(mode, audio, transcript, tmp / "mem")
+                      for mode in ("floor", "render", "save")}
+            rows.append((case, duration, times, memory))
+            _print_row(*rows[-1])
+        if "44k" in cases:
+            one = make_input(tmp, "44k_1", round(60 / 4.169), rate=44100)
+            many = make_input(tmp, "44k_n", round(args.minutes_44k * 60 / 4.169), rate=44100)
+            small, large = (peak_memory("save", a, t, tmp / "mem") for a, t, _ in (one, many))
+            slope = (large - small) / ((many[2] - one[2]) / 60)
+            print(f"44.1 kHz input: peak RSS {small:.0f} MiB at {one[2] / 60:.1f} min, "
+                  f"{large:.0f} MiB at {many[2] / 60:.1f} min: {slope:.1f} MiB per audio "
+                  "minute (target <= 25)")
+        if "cli" in cases:
+            best = cli_ratio(args.repeat_cli, tmp)
+            print(f"CLI render of the example: {best['cli'] * 1e3:.0f} ms, bare import "
+                  f"{best['bare'] * 1e3:.0f} ms: ratio {best['cli'] / best['bare']:.2f} "
+                  f"(target <= 1.5), fastest of {args.repeat_cli}")
+    return 0
 
-        def analysis():
-            data, sr = soundfile.read(str(audio), always_2d=True)
-            sound = parselmouth.Sound(data.mean(axis=1), sampling_frequency=sr)
-            sound.to_pitch_ac(time_step=0.01, pitch_floor=75.0, pitch_ceiling=1000.0)
-            sound.to_intensity(minimum_pitch=75.0, time_step=0.01)
 
-        def render():
-            laughsynth.render(audio, transcript)
-
-        def render_and_save():
-            laughsynth.render(audio, transcript).save(tmp / "bench")
-
-        render_and_save()  # warm caches and lazy imports once
-        t_analysis = _best_time(analysis, args.repeat)
-        t_render = _best_time(render, args.repeat)
-        t_render_save = _best_time(render_and_save, args.repeat)
-
-        cli = [sys.executable, "-m", "laughsynth.cli", "render", str(audio), "--transcript",
-               str(transcript), "-o", str(tmp / "cli"), "--quiet"]
-        bare = [sys.executable, "-c", "import numpy, soundfile, parselmouth"]
-        t_cli = _best_time(lambda: subprocess.run(cli, check=True), args.repeat)
-        t_bare = _best_time(lambda: subprocess.run(bare, check=True), args.repeat)
-
-    print(f"audio: {audio.name if args.tile == 1 else f'{args.audio.name} x{args.tile}'}"
-          f" ({duration:.2f} s at {rate} Hz), fastest of {args.repeat} runs")
-    print(f"read audio + pitch+intensity: {t_analysis * 1e3:7.1f} ms")
-    print(f"laughsynth.render:            {t_render * 1e3:7.1f} ms")
-    print(f"laughsynth.render + save:     {t_render_save * 1e3:7.1f} ms")
-    print(f"render / analysis ratio:      {t_render / t_analysis:7.2f}  (target <= 2.0, aim 1.2)")
-    print(f"render+save / analysis ratio: {t_render_save / t_analysis:7.2f}")
-    print(f"laughsynth render process:    {t_cli * 1e3:7.1f} ms")
-    print(f"bare import process:          {t_bare * 1e3:7.1f} ms")
-    print(f"CLI / bare import ratio:      {t_cli / t_bare:7.2f}  (target <= 4.0, aim 1.5)")
+def _print_row(case, duration, times, memory) -> None:
+    text = f"{case:>6} ({duration / 60:5.1f} min):"
+    if times:
+        text += (f" floor {times['floor']:7.2f} s  render {times['render']:7.2f} s "
+                 f"({times['render'] / times['floor']:.2f}x)  render+save "
+                 f"{times['render+save']:7.2f} s ({times['render+save'] / times['floor']:.2f}x)")
+    text += (f"  peak RSS floor {memory['floor']:.0f} MiB, render {memory['render']:.0f} MiB, "
+             f"render+save {memory['save']:.0f} MiB")
+    print(text, flush=True)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -42,7 +42,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..bursts import DEFAULT_MAX_PAUSE_S, burst_rate_hz, display_gain, laughter_activity
-from ..timeline import Track, frame_times
+from ..timeline import Track, frame_times, is_ordered, time_span
 from ..transcript import Transcript
 from ..validation import check_nonnegative, check_number, check_unit_interval
 from .control import DEFAULT_RAMP_S, raised_cosine_step
@@ -221,9 +221,13 @@ class BurstBody:
         """The pulses' shoulder rise, head heights (the sum of the bouts)."""
         t = np.asarray(times_s, dtype=float)
         out = np.zeros(t.shape)
+        flat, out_flat = t.reshape(-1), out.reshape(-1)
+        ordered = is_ordered(flat)
+        # each bout on its own frames only: the cost grows with the duration, not with the
+        # number of bouts times the number of frames
         for bout in self.bouts:
-            if bout.end_s >= t.min(initial=np.inf) and bout.start_s <= t.max(initial=-np.inf):
-                out += bout.displacement(t, self.fps)
+            span = time_span(flat, bout.start_s, bout.end_s, closed=True, ordered=ordered)
+            out_flat[span] += bout.displacement(flat[span], self.fps)
         return out
 
     def evaluate(self, times_s) -> dict:
@@ -256,12 +260,13 @@ def _runs_and_inhalations(transcript: Transcript, bouts, weights_by_bout, times)
     """Per frame: the run target (the bout's loudness during it, 0 elsewhere) and 1 on
     inhalations."""
     run = np.zeros(times.shape)
+    ordered = is_ordered(times)
     for bout, weight in zip(bouts, weights_by_bout):
-        run[(times >= bout.start_s) & (times <= bout.end_s)] = weight
+        run[time_span(times, bout.start_s, bout.end_s, closed=True, ordered=ordered)] = weight
     inhale = np.zeros(times.shape)
     for seg in transcript.segments:
         if seg.inhaled:
-            inhale[(times >= seg.start) & (times < seg.end)] = 1.0
+            inhale[time_span(times, seg.start, seg.end, ordered=ordered)] = 1.0
     return run, inhale
 
 
@@ -299,8 +304,11 @@ def burst_body(transcript: Transcript, envelope_db, envelope_step_s: float,
     period = 1.0 / (rate or float(shoulder.frequencies_hz[0]))
     weights = loudness_weights([p.level_db for p in pulses])
     bouts, bout_weights = [], []
-    for number in sorted({p.bout for p in pulses}):
-        members = [i for i, p in enumerate(pulses) if p.bout == number]
+    members_of: dict[int, list[int]] = {}
+    for i, pulse in enumerate(pulses):
+        members_of.setdefault(pulse.bout, []).append(i)
+    for number in sorted(members_of):
+        members = members_of[number]
         peaks = np.array([pulses[i].time_s for i in members]) + PULSE_LAG_S
         keep = np.concatenate([[True], np.diff(peaks) > 1e-3])  # two bursts on one peak: one
         amps = peak_hh * weights[members]

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..bursts import burst_rate_hz, laughter_episodes
-from ..timeline import Track
+from ..timeline import Track, is_ordered, time_span
 from ..transcript import Transcript
 from .skeleton import BodyDimensions, shoulder_track, torso_lean_track
 from .statistics import RBMStatistics
@@ -75,13 +75,23 @@ def laugh_rhythm(transcript: Transcript, stats: RBMStatistics, *, fps: float, in
 
 def rhythm_tracks(movements, times_s: np.ndarray, dims: BodyDimensions,
                   fps: float) -> tuple[Track, Track]:
-    """The shoulder and torso-sway BAP tracks (1e-5 rad) of the episodes at ``times_s``."""
-    shoulder_up = np.zeros_like(times_s, dtype=float)
-    torso_lean = np.zeros_like(times_s, dtype=float)
+    """The shoulder and torso-sway BAP tracks (1e-5 rad) of the episodes at ``times_s``.
+
+    Each episode is evaluated on its own frames only, [start_s, end_s + release_s), where it
+    can differ from 0: a render's cost grows with its duration, not with the number of
+    episodes times the number of frames.
+    """
+    times_s = np.asarray(times_s, dtype=float)
+    shoulder_up = np.zeros_like(times_s)
+    torso_lean = np.zeros_like(times_s)
+    flat = times_s.reshape(-1)
+    ordered = is_ordered(flat)
+    up_flat, lean_flat = shoulder_up.reshape(-1), torso_lean.reshape(-1)
     for movement in movements:
-        up, lean = movement.evaluate(times_s, fps=fps)
-        shoulder_up += up
-        torso_lean += lean
+        span = time_span(flat, movement.start_s, movement.stop_s, ordered=ordered)
+        up, lean = movement.evaluate(flat[span], fps=fps)
+        up_flat[span] += up
+        lean_flat[span] += lean
     return shoulder_track(shoulder_up, dims), torso_lean_track(torso_lean, dims)
 
 
