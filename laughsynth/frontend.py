@@ -16,7 +16,13 @@ import numpy as np
 
 from .errors import InputError
 from .features import FeatureNormalization, contextual_features
-from .io.audio import GRETA_SAMPLE_RATE, clip_to_full_scale, load_audio, resample
+from .io.audio import (
+    GRETA_SAMPLE_RATE,
+    clip_to_full_scale,
+    load_audio,
+    load_audio_resampled,
+    resample,
+)
 from .prosody import Prosody, extract_prosody
 from .timeline import n_frames_for
 from .transcript import Transcript
@@ -141,16 +147,21 @@ def analyze_laugh(audio, transcript, *, fps: float = 25.0,
     Laugh
     """
     fps = check_fps(fps, low=1.0, high=1000.0)
-    samples, rate, _source = audio_samples(audio)
+    if isinstance(audio, (str, Path)):
+        # resampled while it is read: the file's own rate is never held whole
+        samples, rate, n_file = load_audio_resampled(audio, GRETA_SAMPLE_RATE)
+        duration = n_file / rate
+    else:
+        samples, rate, _source = audio_samples(audio)
+        duration = samples.size / rate
     script = transcript_for(transcript, tier=tier, unknown_labels=unknown_labels,
                             extra_labels=extra_labels)
-    duration = samples.size / rate
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         script = script.fit_to_duration(duration)
     for w in caught:  # re-issued so that they point at the caller
         warnings.warn(str(w.message), UserWarning, stacklevel=2)
-    samples = resample(samples, rate, GRETA_SAMPLE_RATE)
+    samples = resample(samples, rate, GRETA_SAMPLE_RATE)  # the samples themselves at 16 kHz
     n_frames = n_frames_for(duration, fps)
     prosody = extract_prosody(samples, GRETA_SAMPLE_RATE, fps=fps, n_frames=n_frames)
     return Laugh(

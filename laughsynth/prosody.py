@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError
+from .io.audio import all_finite
 from .io.signals import HeldSignals
 from .validation import (
     check_integer,
@@ -160,7 +161,7 @@ def extract_prosody(
     samples = np.asarray(samples, dtype=np.float64)
     if samples.ndim != 1:
         raise InputError(f"samples must be mono (1-D), not of shape {samples.shape}")
-    if not np.all(np.isfinite(samples)):
+    if not all_finite(samples):
         raise InputError("samples hold NaN or infinite values")
     duration_s = samples.shape[0] / sample_rate
     if n_frames is None:
@@ -172,9 +173,12 @@ def extract_prosody(
     # end by half the longer window (plus two steps) puts analysis frames on [0, duration].
     pad_s = 0.5 * 6.4 / pitch_floor_hz + 2 * time_step_s
     pad = int(np.ceil(pad_s * sample_rate))
-    padded = np.concatenate([np.zeros(pad), samples, np.zeros(pad)])
     offset_s = pad / sample_rate
-    sound = parselmouth.Sound(padded, sampling_frequency=sample_rate)
+    # Praat's own copy is the only one made: a Sound of zeros (calloc'd pages, not resident
+    # until written) filled in place through its writable view.
+    sound = parselmouth.Sound(np.zeros((1, samples.size + 2 * pad)),
+                              sampling_frequency=sample_rate)
+    sound.values[0, pad:pad + samples.size] = samples
 
     pitch = sound.to_pitch_ac(
         time_step=time_step_s,

@@ -10,7 +10,7 @@ of ``--repeat`` runs of each (slower runs measure other load on the machine, not
 
 * ``render / floor`` (``laughsynth.render``) and ``render+save / floor`` (``Animation.save``:
   ``.fap``, ``.bap``, ``.wav``);
-* the peak resident memory (``ru_maxrss``) of a fresh process that does the floor, one that
+* the peak resident memory (``VmHWM``) of a fresh process that does the floor, one that
   renders, and one that renders and saves (one run each: memory does not depend on the load);
 * for the 44.1 kHz case, the render+save process's peak memory per audio minute: the slope
   between a 1-minute and a ``--minutes-44k`` input of the same laugh (what a longer input adds).
@@ -116,8 +116,12 @@ else:
     animation = laughsynth.render(audio, transcript)
     if mode == "save":
         animation.save(out)
-print(json.dumps({{"seconds": time.perf_counter() - start,
-                   "peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
+# VmHWM, not ru_maxrss: Linux carries ru_maxrss over fork and exec, so a child of this
+# benchmark would report the benchmark's own peak (hour-long timing runs) as its own.
+with open("/proc/self/status") as status:
+    hwm = [line for line in status if line.startswith("VmHWM:")]
+peak = int(hwm[0].split()[1]) if hwm else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+print(json.dumps({{"seconds": time.perf_counter() - start, "peak_mib": peak / 1024}}))
 """
 
 

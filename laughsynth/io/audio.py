@@ -14,9 +14,12 @@ the file holds cannot make the reader allocate for them.
 from __future__ import annotations
 
 import contextlib
+import math
 import os
+import shutil
 import sys
 import warnings
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -101,44 +104,81 @@ def _refuse_header_out_of_bounds(sound, path: Path) -> None:
                          path)
 
 
-def _read_mono(sound, path: Path) -> np.ndarray:
-    """Read the whole file block by block, averaging the channels of each block into one array.
+def _read_mono(sound, path: Path, rate_to: int | None = None) -> tuple[np.ndarray, int, float]:
+    """Read the whole file block by block, averaging the channels of each block into one array,
+    resampled to ``rate_to`` Hz on the way when given (and not the file's rate).
 
     The output grows (``ndarray.resize`` reallocates in place: no second copy) only as samples
     arrive, up to the header's count, so a header that claims more samples than the data holds
-    costs nothing. Peak memory: one float64 copy of the mono signal plus one block.
+    costs nothing. Peak memory: one float64 copy of the mono signal (at ``rate_to`` when given)
+    plus one block; the file's own rate is never held whole. Resampling block by block through
+    one libsoxr stream gives the same samples as resampling the whole signal at once.
+
+    Returns
+    -------
+    samples : ndarray, shape (n,)
+    n_read : int
+        Samples per channel read from the file (before resampling).
+    peak : float
+        Largest magnitude read, before clipping: blocks are clipped to [-1, 1] before they are
+        resampled (what :func:`clip_to_full_scale` does to a whole signal).
     """
     channels, total = sound.channels, sound.frames
     block_frames = max(1, READ_BLOCK_SAMPLES // channels)
+    stream = None
+    if rate_to is not None and rate_to != sound.samplerate:
+        import soxr
+
+        stream = soxr.ResampleStream(sound.samplerate, rate_to, 1, dtype="float64",
+                                     quality="HQ")
+        ratio = rate_to / sound.samplerate
+        mono_block = np.empty(block_frames)
     block = np.empty((block_frames, channels)) if channels > 1 else None
-    out = np.empty(min(total, block_frames))
-    n = 0
+    expected = total if stream is None else int(math.ceil(total * ratio)) + 1
+    out = np.empty(min(expected, block_frames if stream is None else
+                       int(math.ceil(block_frames * ratio)) + 1))
+    n = n_out = 0
+    peak = 0.0
     while n < total:
         want = min(block_frames, total - n)
-        if n + want > out.size:
+        if stream is None and n + want > out.size:
             out.resize(min(total, max(2 * out.size, n + want)), refcheck=False)
+        target = out[n:n + want] if stream is None else mono_block[:want]
         if block is None:
-            got = sound.read(want, dtype="float64", out=out[n:n + want])
+            got = sound.read(want, dtype="float64", out=target)
             finite = bool(np.isfinite(got).all())
+            mono = got
         else:
             got = sound.read(want, dtype="float64", always_2d=True, out=block[:want])
             finite = bool(np.isfinite(got).all())
-            mono = out[n:n + got.shape[0]]
+            mono = target[:got.shape[0]]
             # column by column: numpy's mean over a short axis is many times slower
             np.copyto(mono, got[:, 0])
             for channel in range(1, channels):
                 np.add(mono, got[:, channel], out=mono)
             np.divide(mono, channels, out=mono)
-            del mono
         got_frames = got.shape[0]
         del got  # no view of ``out`` may outlive a resize
         if not finite:
             raise InputError("audio holds NaN or infinite samples", path)
+        if got_frames:
+            peak = max(peak, float(np.max(mono)), -float(np.min(mono)))
         n += got_frames
-        if got_frames < want:  # the data ends before the header's count (lossy formats)
+        ended = got_frames < want  # the data ends before the header's count (lossy formats)
+        if stream is not None:
+            if peak > 1.0:
+                np.clip(mono, -1.0, 1.0, out=mono)
+            resampled = stream.resample_chunk(mono, last=ended or n >= total)
+            if n_out + resampled.size > out.size:
+                out.resize(max(2 * out.size, n_out + resampled.size), refcheck=False)
+            out[n_out:n_out + resampled.size] = resampled
+            n_out += resampled.size
+            del resampled
+        del mono, target
+        if ended:
             break
-    out.resize(n, refcheck=False)
-    return out
+    out.resize(n if stream is None else n_out, refcheck=False)
+    return out, n, peak
 
 
 @dataclass(frozen=True)
@@ -209,6 +249,44 @@ def load_audio(path) -> tuple[np.ndarray, int]:
         header gives a sample rate or a length out of bounds. The message is one line naming
         the file.
     """
+    samples, rate, _n = _load(path, None)
+    return samples, rate
+
+
+def load_audio_resampled(path, rate_to: int = GRETA_SAMPLE_RATE) -> tuple[np.ndarray, int, int]:
+    """Read an audio file as mono float samples at ``rate_to`` Hz, resampled block by block.
+
+    The same samples as ``resample(*load_audio(path), rate_to)``, without ever holding the
+    file's own rate whole (an hour at 44.1 kHz is 1.3 GB as float64). A 16 kHz mono 16-bit PCM
+    WAV read at 16 kHz is remembered: :func:`write_wav` given these very samples (unchanged:
+    they are returned read-only) copies the file through instead of encoding them again.
+
+    Parameters
+    ----------
+    path : str or path-like
+        As for :func:`load_audio`.
+    rate_to : int
+        Sample rate of the samples returned, Hz.
+
+    Returns
+    -------
+    samples : ndarray of float64, shape (n,)
+        Mono, clipped to [-1, 1] before resampling (with a warning when anything was clipped).
+    file_rate : int
+        The file's own sample rate, Hz.
+    n_file_samples : int
+        Samples per channel the file holds (its duration is ``n_file_samples / file_rate``).
+
+    Raises
+    ------
+    InputError
+        As :func:`load_audio`.
+    """
+    rate_to = check_sample_rate(rate_to, "rate_to")
+    return _load(path, int(rate_to))
+
+
+def _load(path, rate_to: int | None) -> tuple[np.ndarray, int, int]:
     import soundfile
 
     path = check_path(path, "audio path")
@@ -224,7 +302,11 @@ def load_audio(path) -> tuple[np.ndarray, int]:
             # only libmpg123 prints while decoding; silencing is process-wide, so only for MPEG
             with _quiet_native_stderr() if _is_mpeg(sound) else contextlib.nullcontext():
                 header_frames = sound.frames
-                samples = _read_mono(sound, path)
+                samples, n_read, peak = _read_mono(sound, path, rate_to)
+            rate = int(sound.samplerate)
+            greta_wav = (sound.format == "WAV" and sound.subtype == "PCM_16"
+                         and sound.channels == 1 and rate == GRETA_SAMPLE_RATE
+                         and rate_to == GRETA_SAMPLE_RATE and sound.endian in ("FILE", "LITTLE"))
     except soundfile.LibsndfileError as error:
         # error_string is libsndfile's own one-line reason, e.g. "Format not recognised."
         reason = str(error.error_string).strip().rstrip(".") or "unknown libsndfile error"
@@ -235,9 +317,47 @@ def load_audio(path) -> tuple[np.ndarray, int]:
     except (soundfile.SoundFileError, RuntimeError, OSError) as error:
         raise InputError(f"cannot read audio ({' '.join(str(error).split())})", path) from None
 
-    if samples.size == 0:
+    if n_read == 0 or samples.size == 0:
         raise InputError("audio file holds no samples (zero length)", path)
-    return clip_to_full_scale(samples, path, in_place=True), int(sound.samplerate)
+    if peak > 1.0:
+        _warn_clipped(path, peak)
+        if rate_to is None or rate_to == rate:  # resampled blocks were clipped before
+            np.clip(samples, -1.0, 1.0, out=samples)
+    if greta_wav:
+        _remember_wav(samples, path)
+    return samples, rate, n_read
+
+
+#: id(samples) -> (weak reference to them, the 16 kHz mono PCM16 WAV they are, its stat).
+_WAV_SOURCES: dict[int, tuple] = {}
+
+
+def _remember_wav(samples: np.ndarray, path: Path) -> None:
+    """Remember that ``samples`` are exactly the WAV at ``path``; freeze them so they stay so."""
+    samples.setflags(write=False)
+    key = id(samples)
+    stat = path.stat()
+    _WAV_SOURCES[key] = (weakref.ref(samples, lambda _ref: _WAV_SOURCES.pop(key, None)),
+                         path.resolve(), (stat.st_size, stat.st_mtime_ns))
+
+
+def wav_source(samples) -> Path | None:
+    """The 16 kHz mono 16-bit PCM WAV ``samples`` were read from unchanged, if it is unchanged
+    on disk too (same size and modification time); else None."""
+    entry = _WAV_SOURCES.get(id(samples))
+    if entry is None or entry[0]() is not samples or samples.flags.writeable:
+        return None
+    path, stamp = entry[1], entry[2]
+    try:
+        stat = path.stat()
+    except OSError:
+        return None
+    return path if (stat.st_size, stat.st_mtime_ns) == stamp else None
+
+
+def _warn_clipped(source, peak: float) -> None:
+    warnings.warn(f"{source}: samples exceed full scale (peak {peak:.3f}); clipped to "
+                  "[-1, 1]", UserWarning, stacklevel=4)
 
 
 def clip_to_full_scale(samples: np.ndarray, source, *, in_place: bool = False) -> np.ndarray:
@@ -269,8 +389,8 @@ def resample(samples, rate_from, rate_to) -> np.ndarray:
     Returns
     -------
     ndarray of float64
-        About ``n_samples * rate_to / rate_from`` samples; a float64 copy of the input when the
-        rates are equal.
+        About ``n_samples * rate_to / rate_from`` samples; the input itself (as float64, not a
+        copy) when the rates are equal.
 
     Raises
     ------
@@ -281,7 +401,7 @@ def resample(samples, rate_from, rate_to) -> np.ndarray:
     rate_to = check_sample_rate(rate_to, "rate_to")
     samples = np.asarray(samples, dtype=np.float64)
     if rate_from == rate_to:
-        return samples.copy()
+        return samples
     if samples.shape[0] == 0:
         return samples.copy()
     n_out = samples.shape[0] * rate_to / rate_from * (samples.shape[1] if samples.ndim > 1 else 1)
@@ -321,11 +441,32 @@ def write_wav(path, samples, sample_rate, target_rate: int = GRETA_SAMPLE_RATE) 
         raise InputError("audio sample rate is unknown", path)
     sample_rate = check_sample_rate(sample_rate, "sample_rate", source=path)
     target_rate = check_integer(target_rate, "target_rate", low=1, high=MAX_SAMPLE_RATE_HZ)
+    source = wav_source(samples) if sample_rate == target_rate == GRETA_SAMPLE_RATE else None
+    if source is not None:
+        _copy_file(source, path)
+        return
     samples = _mono(samples)
-    if not np.all(np.isfinite(samples)):
+    if not all_finite(samples):
         raise InputError("audio holds NaN or infinite samples", path)
-    samples = np.clip(resample(samples, sample_rate, target_rate), -1.0, 1.0)
+    samples = resample(samples, sample_rate, target_rate)
+    # clipped only when needed: a copy of an hour of audio is 460 MB
+    if samples.size and (float(np.max(samples)) > 1.0 or float(np.min(samples)) < -1.0):
+        samples = np.clip(samples, -1.0, 1.0)
     try:
         soundfile.write(str(path), samples, target_rate, subtype="PCM_16", format="WAV")
     except (soundfile.SoundFileError, RuntimeError, OSError) as error:
         raise InputError(f"cannot write audio ({' '.join(str(error).split())})", path) from None
+
+
+def _copy_file(source: Path, path: Path) -> None:
+    try:
+        shutil.copyfile(source, path)
+    except OSError as error:
+        raise InputError(f"cannot write audio ({' '.join(str(error).split())})", path) from None
+
+
+def all_finite(samples: np.ndarray) -> bool:
+    """No NaN or infinity in ``samples``, checked block by block (no signal-sized mask)."""
+    flat = np.asarray(samples).reshape(-1)
+    return all(bool(np.isfinite(flat[i:i + READ_BLOCK_SAMPLES]).all())
+               for i in range(0, flat.size, READ_BLOCK_SAMPLES))

@@ -194,8 +194,7 @@ def test_resample_up_keeps_frequency():
 def test_resample_equal_rates_is_identity():
     signal = sine(440.0, 16000, duration_s=0.1)
     out = resample(signal, 16000, 16000)
-    np.testing.assert_array_equal(out, signal)
-    assert out is not signal
+    assert out is signal  # no copy: an hour of audio is 460 MB
 
 
 def test_resample_rejects_bad_rates():
