@@ -21,9 +21,10 @@ from .io.audio import (
     clip_to_full_scale,
     load_audio,
     load_audio_resampled,
+    remember_wav,
     resample,
 )
-from .prosody import Prosody, extract_prosody
+from .prosody import DEFAULT_ANALYSIS_STEP_S, AnalysisSound, Prosody
 from .timeline import n_frames_for
 from .transcript import Transcript
 from .validation import check_fps, check_sample_rate
@@ -147,10 +148,13 @@ def analyze_laugh(audio, transcript, *, fps: float = 25.0,
     Laugh
     """
     fps = check_fps(fps, low=1.0, high=1000.0)
+    greta_wav = None
     if isinstance(audio, (str, Path)):
         # resampled while it is read: the file's own rate is never held whole
-        samples, rate, n_file = load_audio_resampled(audio, GRETA_SAMPLE_RATE)
-        duration = n_file / rate
+        read = load_audio_resampled(audio, GRETA_SAMPLE_RATE)
+        samples, rate, greta_wav = read.samples, GRETA_SAMPLE_RATE, read.greta_wav
+        duration = read.n_file_samples / read.file_rate
+        del read
     else:
         samples, rate, _source = audio_samples(audio)
         duration = samples.size / rate
@@ -163,7 +167,14 @@ def analyze_laugh(audio, transcript, *, fps: float = 25.0,
         warnings.warn(str(w.message), UserWarning, stacklevel=2)
     samples = resample(samples, rate, GRETA_SAMPLE_RATE)  # the samples themselves at 16 kHz
     n_frames = n_frames_for(duration, fps)
-    prosody = extract_prosody(samples, GRETA_SAMPLE_RATE, fps=fps, n_frames=n_frames)
+    step = min(DEFAULT_ANALYSIS_STEP_S, 0.5 / fps)  # what extract_prosody takes by default
+    sound = AnalysisSound(samples, GRETA_SAMPLE_RATE, time_step_s=step)
+    # Praat's copy becomes the laugh's samples (float64): ours goes before the analysis runs
+    del samples
+    samples = sound.samples
+    if greta_wav is not None:
+        remember_wav(samples, greta_wav)
+    prosody = sound.prosody(fps, n_frames)
     return Laugh(
         samples=samples, sample_rate=GRETA_SAMPLE_RATE, duration_s=duration,
         transcript=script, prosody=prosody,

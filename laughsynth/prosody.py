@@ -142,71 +142,113 @@ def extract_prosody(
     (shorter than Praat's window) can still be analysed. Silence gives no voiced frames and the
     intensity floor, never NaN.
     """
-    with HeldSignals():  # pybind11 turns a Ctrl-C during this import into an ImportError
-        import parselmouth
-
-    sample_rate = check_sample_rate(sample_rate)
     fps = check_positive(fps, "fps")
-    pitch_floor_hz = check_positive(pitch_floor_hz, "pitch_floor_hz")
-    pitch_ceiling_hz = check_positive(pitch_ceiling_hz, "pitch_ceiling_hz")
-    if pitch_ceiling_hz <= pitch_floor_hz:
-        raise InputError(
-            f"pitch_ceiling_hz ({pitch_ceiling_hz}) must exceed pitch_floor_hz ({pitch_floor_hz})"
-        )
     if time_step_s is None:
         time_step_s = min(DEFAULT_ANALYSIS_STEP_S, 0.5 / fps)
-    time_step_s = check_positive(time_step_s, "time_step_s")
-    voicing_threshold = check_unit_interval(voicing_threshold, "voicing_threshold")
+    sound = AnalysisSound(samples, sample_rate, pitch_floor_hz=pitch_floor_hz,
+                          time_step_s=time_step_s)
+    return sound.prosody(fps, n_frames, pitch_ceiling_hz=pitch_ceiling_hz,
+                         voicing_threshold=voicing_threshold)
 
-    samples = np.asarray(samples, dtype=np.float64)
-    if samples.ndim != 1:
-        raise InputError(f"samples must be mono (1-D), not of shape {samples.shape}")
-    if not all_finite(samples):
-        raise InputError("samples hold NaN or infinite values")
-    duration_s = samples.shape[0] / sample_rate
-    if n_frames is None:
-        n_frames = int(np.floor(duration_s * fps + 1e-9)) + 1
-    n_frames = check_integer(n_frames, "n_frames", low=0)
 
-    # Praat centres its analysis frames in the sound and needs a whole window inside it: the
-    # intensity window is 6.4 / floor physical seconds, the pitch window 3 / floor. Padding each
-    # end by half the longer window (plus two steps) puts analysis frames on [0, duration].
-    pad_s = 0.5 * 6.4 / pitch_floor_hz + 2 * time_step_s
-    pad = int(np.ceil(pad_s * sample_rate))
-    offset_s = pad / sample_rate
-    # Praat's own copy is the only one made: a Sound of zeros (calloc'd pages, not resident
-    # until written) filled in place through its writable view.
-    sound = parselmouth.Sound(np.zeros((1, samples.size + 2 * pad)),
-                              sampling_frequency=sample_rate)
-    sound.values[0, pad:pad + samples.size] = samples
+class AnalysisSound:
+    """Mono samples copied into a Praat Sound, padded for the analysis: the one float64 copy
+    of the signal a render holds.
 
-    pitch = sound.to_pitch_ac(
-        time_step=time_step_s,
-        pitch_floor=pitch_floor_hz,
-        pitch_ceiling=pitch_ceiling_hz,
-        voicing_threshold=voicing_threshold,
-    )
-    pitch_times = np.asarray(pitch.xs(), dtype=float) - offset_s
-    pitch_hz = np.nan_to_num(np.asarray(pitch.selected_array["frequency"], dtype=float))
+    Praat centres its analysis frames in the sound and needs a whole window inside it (the
+    intensity window is 6.4 / floor physical seconds, the pitch window 3 / floor): padding each
+    end by half the longer window plus two steps puts analysis frames on [0, duration].
 
-    intensity = sound.to_intensity(minimum_pitch=pitch_floor_hz, time_step=time_step_s)
-    intensity_times = np.asarray(intensity.xs(), dtype=float) - offset_s
-    intensity_db = np.asarray(intensity.values, dtype=float).reshape(-1)
-    intensity_db = np.where(np.isfinite(intensity_db), intensity_db, INTENSITY_FLOOR_DB)
-    intensity_db = np.maximum(intensity_db, INTENSITY_FLOOR_DB)
+    Parameters
+    ----------
+    samples : array_like of float, shape (n_samples,)
+        Mono samples, full scale = 1; float32 or float64 (copied as they are: no float64 copy
+        of a float32 array is made on the way).
+    sample_rate : float
+        Hz.
+    pitch_floor_hz : float
+        Lowest F0 candidate, Hz (it sets the window lengths, so the padding).
+    time_step_s : float
+        Analysis step, seconds.
 
-    times = np.arange(n_frames) / fps
-    inside = times <= duration_s + 1e-9
-    fine_times = np.arange(int(np.floor(duration_s / time_step_s + 1e-9)) + 1) * time_step_s
-    return Prosody(
-        fps=fps,
-        f0_hz=np.where(inside, _nearest(pitch_times, pitch_hz, times, time_step_s), 0.0),
-        intensity_db=np.where(
-            inside, _linear(intensity_times, intensity_db, times), INTENSITY_FLOOR_DB
-        ),
-        envelope_db=_linear(intensity_times, intensity_db, fine_times),
-        envelope_step_s=time_step_s,
-    )
+    Attributes
+    ----------
+    samples : ndarray of float64, shape (n_samples,)
+        The samples inside Praat's Sound (a read-only view that keeps the Sound alive): what a
+        caller keeps instead of its own copy.
+    sample_rate, pitch_floor_hz, time_step_s : float
+    """
+
+    def __init__(self, samples, sample_rate, *, pitch_floor_hz: float = 75.0,
+                 time_step_s: float = DEFAULT_ANALYSIS_STEP_S):
+        with HeldSignals():  # pybind11 turns a Ctrl-C during this import into an ImportError
+            import parselmouth
+
+        self.sample_rate = check_sample_rate(sample_rate)
+        self.pitch_floor_hz = check_positive(pitch_floor_hz, "pitch_floor_hz")
+        self.time_step_s = check_positive(time_step_s, "time_step_s")
+        samples = np.asarray(samples)
+        if samples.dtype not in (np.float32, np.float64):
+            samples = samples.astype(np.float64)
+        if samples.ndim != 1:
+            raise InputError(f"samples must be mono (1-D), not of shape {samples.shape}")
+        if not all_finite(samples):
+            raise InputError("samples hold NaN or infinite values")
+        pad_s = 0.5 * 6.4 / self.pitch_floor_hz + 2 * self.time_step_s
+        self._pad = pad = int(np.ceil(pad_s * self.sample_rate))
+        # a Sound of zeros (calloc'd pages, not resident until written) filled in place through
+        # its writable view: Praat's copy is the only one made
+        self._sound = parselmouth.Sound(np.zeros((1, samples.size + 2 * pad)),
+                                        sampling_frequency=self.sample_rate)
+        view = self._sound.as_array()[0, pad:pad + samples.size]
+        view[...] = samples
+        view.setflags(write=False)
+        self.samples = view
+
+    def prosody(self, fps: float, n_frames: int | None = None, *,
+                pitch_ceiling_hz: float = 1000.0, voicing_threshold: float = 0.45) -> Prosody:
+        """F0 and intensity on the frame grid ``k / fps`` (see :func:`extract_prosody`)."""
+        fps = check_positive(fps, "fps")
+        pitch_floor_hz, time_step_s = self.pitch_floor_hz, self.time_step_s
+        pitch_ceiling_hz = check_positive(pitch_ceiling_hz, "pitch_ceiling_hz")
+        if pitch_ceiling_hz <= pitch_floor_hz:
+            raise InputError(f"pitch_ceiling_hz ({pitch_ceiling_hz}) must exceed "
+                             f"pitch_floor_hz ({pitch_floor_hz})")
+        voicing_threshold = check_unit_interval(voicing_threshold, "voicing_threshold")
+        duration_s = self.samples.size / self.sample_rate
+        if n_frames is None:
+            n_frames = int(np.floor(duration_s * fps + 1e-9)) + 1
+        n_frames = check_integer(n_frames, "n_frames", low=0)
+        offset_s = self._pad / self.sample_rate
+        sound = self._sound
+        pitch = sound.to_pitch_ac(
+            time_step=time_step_s,
+            pitch_floor=pitch_floor_hz,
+            pitch_ceiling=pitch_ceiling_hz,
+            voicing_threshold=voicing_threshold,
+        )
+        pitch_times = np.asarray(pitch.xs(), dtype=float) - offset_s
+        pitch_hz = np.nan_to_num(np.asarray(pitch.selected_array["frequency"], dtype=float))
+        del pitch  # Praat's pitch candidates: about 100 MB for an hour
+
+        intensity = sound.to_intensity(minimum_pitch=pitch_floor_hz, time_step=time_step_s)
+        intensity_times = np.asarray(intensity.xs(), dtype=float) - offset_s
+        intensity_db = np.asarray(intensity.values, dtype=float).reshape(-1)
+        intensity_db = np.where(np.isfinite(intensity_db), intensity_db, INTENSITY_FLOOR_DB)
+        intensity_db = np.maximum(intensity_db, INTENSITY_FLOOR_DB)
+
+        times = np.arange(n_frames) / fps
+        inside = times <= duration_s + 1e-9
+        fine_times = np.arange(int(np.floor(duration_s / time_step_s + 1e-9)) + 1) * time_step_s
+        return Prosody(
+            fps=fps,
+            f0_hz=np.where(inside, _nearest(pitch_times, pitch_hz, times, time_step_s), 0.0),
+            intensity_db=np.where(
+                inside, _linear(intensity_times, intensity_db, times), INTENSITY_FLOOR_DB
+            ),
+            envelope_db=_linear(intensity_times, intensity_db, fine_times),
+            envelope_step_s=time_step_s,
+        )
 
 
 def _nearest(src_times, values, times, step_s) -> np.ndarray:

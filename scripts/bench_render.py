@@ -19,8 +19,9 @@ Cases (all made from the example laugh, ``corpora/example``, tiled):
 
 * ``60s``: 15 tiles, one laugh of 62.5 s at 16 kHz;
 * ``1h``: 863 tiles back to back (60.0 minutes at 16 kHz): one laugh, one rhythmic episode;
-* ``1h800``: 800 tiles, each followed by 0.5 s of silence (62.2 minutes at 16 kHz): 800 separate
-  laughs (episodes), the input whose cost used to grow with the square of its length;
+* ``1h800``: 800 tiles, each followed by 1.2 s of silence (71.6 minutes at 16 kHz): 800 separate
+  laughs (a silence of 1 s or more ends a laughter episode), the input whose cost used to grow
+  with the square of its length;
 * ``44k``: the example resampled to 44.1 kHz, tiled to ``--minutes-44k`` minutes (memory).
 
 Last, the wall time of a ``laughsynth render`` process on the example laugh against a bare
@@ -89,19 +90,19 @@ def make_input(out: Path, name: str, tiles: int, gap_s: float = 0.0, rate: int |
     return wav, lab, tiles * tile.size / rate
 
 
-_FLOOR = """
+_FLOOR = f"""
 import numpy as np, soundfile, soxr, parselmouth
 def floor(path):
     data, rate = soundfile.read(path, dtype="float64", always_2d=True)
     samples = data[:, 0] if data.shape[1] == 1 else data.mean(axis=1)
     del data
-    if rate != {rate}:
-        samples = soxr.resample(samples, rate, {rate}, quality="HQ")
-    sound = parselmouth.Sound(samples, sampling_frequency={rate})
+    if rate != {TARGET_RATE}:
+        samples = soxr.resample(samples, rate, {TARGET_RATE}, quality="HQ")
+    sound = parselmouth.Sound(samples, sampling_frequency={TARGET_RATE})
     sound.to_pitch_ac(time_step=0.01, pitch_floor=75.0, pitch_ceiling=1000.0,
                       voicing_threshold=0.45)
     sound.to_intensity(minimum_pitch=75.0, time_step=0.01)
-""".format(rate=TARGET_RATE)
+"""
 
 _CHILD = """
 import json, resource, sys, time, warnings
@@ -178,7 +179,7 @@ def cli_ratio(repeat: int, out: Path) -> dict:
 CASES = {
     "60s": dict(tiles=15),
     "1h": dict(tiles=863),
-    "1h800": dict(tiles=800, gap_s=0.5),
+    "1h800": dict(tiles=800, gap_s=1.2),
 }
 
 

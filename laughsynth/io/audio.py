@@ -104,7 +104,8 @@ def _refuse_header_out_of_bounds(sound, path: Path) -> None:
                          path)
 
 
-def _read_mono(sound, path: Path, rate_to: int | None = None) -> tuple[np.ndarray, int, float]:
+def _read_mono(sound, path: Path, rate_to: int | None = None,
+               dtype: str = "float64") -> tuple[np.ndarray, int, float]:
     """Read the whole file block by block, averaging the channels of each block into one array,
     resampled to ``rate_to`` Hz on the way when given (and not the file's rate).
 
@@ -113,6 +114,8 @@ def _read_mono(sound, path: Path, rate_to: int | None = None) -> tuple[np.ndarra
     costs nothing. Peak memory: one float64 copy of the mono signal (at ``rate_to`` when given)
     plus one block; the file's own rate is never held whole. Resampling block by block through
     one libsoxr stream gives the same samples as resampling the whole signal at once.
+    ``dtype="float32"`` (mono, not resampled) holds integer PCM of up to 24 bits exactly in half
+    the memory.
 
     Returns
     -------
@@ -136,7 +139,8 @@ def _read_mono(sound, path: Path, rate_to: int | None = None) -> tuple[np.ndarra
     block = np.empty((block_frames, channels)) if channels > 1 else None
     expected = total if stream is None else int(math.ceil(total * ratio)) + 1
     out = np.empty(min(expected, block_frames if stream is None else
-                       int(math.ceil(block_frames * ratio)) + 1))
+                       int(math.ceil(block_frames * ratio)) + 1),
+                   dtype=dtype if stream is None and block is None else np.float64)
     n = n_out = 0
     peak = 0.0
     while n < total:
@@ -145,7 +149,7 @@ def _read_mono(sound, path: Path, rate_to: int | None = None) -> tuple[np.ndarra
             out.resize(min(total, max(2 * out.size, n + want)), refcheck=False)
         target = out[n:n + want] if stream is None else mono_block[:want]
         if block is None:
-            got = sound.read(want, dtype="float64", out=target)
+            got = sound.read(want, dtype=target.dtype.name, out=target)
             finite = bool(np.isfinite(got).all())
             mono = got
         else:
@@ -249,33 +253,40 @@ def load_audio(path) -> tuple[np.ndarray, int]:
         header gives a sample rate or a length out of bounds. The message is one line naming
         the file.
     """
-    samples, rate, _n = _load(path, None)
-    return samples, rate
+    return _load(path, None)
 
 
-def load_audio_resampled(path, rate_to: int = GRETA_SAMPLE_RATE) -> tuple[np.ndarray, int, int]:
-    """Read an audio file as mono float samples at ``rate_to`` Hz, resampled block by block.
+@dataclass(frozen=True, eq=False)
+class AudioRead:
+    """An audio file read at a given rate (:func:`load_audio_resampled`).
 
-    The same samples as ``resample(*load_audio(path), rate_to)``, without ever holding the
-    file's own rate whole (an hour at 44.1 kHz is 1.3 GB as float64). A 16 kHz mono 16-bit PCM
-    WAV read at 16 kHz is remembered: :func:`write_wav` given these very samples (unchanged:
-    they are returned read-only) copies the file through instead of encoding them again.
-
-    Parameters
+    Attributes
     ----------
-    path : str or path-like
-        As for :func:`load_audio`.
-    rate_to : int
-        Sample rate of the samples returned, Hz.
-
-    Returns
-    -------
-    samples : ndarray of float64, shape (n,)
-        Mono, clipped to [-1, 1] before resampling (with a warning when anything was clipped).
+    samples : ndarray, shape (n,)
+        Mono samples at the rate asked for, float64; float32 for a mono file of integer PCM of
+        at most 24 bits read at its own rate (those values exactly, in half the memory).
     file_rate : int
         The file's own sample rate, Hz.
     n_file_samples : int
         Samples per channel the file holds (its duration is ``n_file_samples / file_rate``).
+    greta_wav : Path or None
+        The file, when it is a 16 kHz mono 16-bit PCM WAV read at 16 kHz: samples derived from
+        it unchanged may be written by copying it (:func:`remember_wav`).
+    """
+
+    samples: np.ndarray
+    file_rate: int
+    n_file_samples: int
+    greta_wav: Path | None
+
+
+def load_audio_resampled(path, rate_to: int = GRETA_SAMPLE_RATE) -> AudioRead:
+    """Read an audio file as mono samples at ``rate_to`` Hz, resampled block by block.
+
+    The same values as ``resample(*load_audio(path), rate_to)``, without ever holding the
+    file's own rate whole (an hour at 44.1 kHz is 1.3 GB as float64), and as float32 when that
+    holds them exactly (see :class:`AudioRead`). Float files above full scale are clipped before
+    resampling, with a warning.
 
     Raises
     ------
@@ -283,10 +294,14 @@ def load_audio_resampled(path, rate_to: int = GRETA_SAMPLE_RATE) -> tuple[np.nda
         As :func:`load_audio`.
     """
     rate_to = check_sample_rate(rate_to, "rate_to")
-    return _load(path, int(rate_to))
+    return _load(path, int(rate_to), compact=True)
 
 
-def _load(path, rate_to: int | None) -> tuple[np.ndarray, int, int]:
+#: Integer PCM subtypes float32 holds exactly (24-bit mantissa).
+_EXACT_IN_FLOAT32 = ("PCM_S8", "PCM_U8", "PCM_16", "PCM_24")
+
+
+def _load(path, rate_to: int | None, compact: bool = False):
     import soundfile
 
     path = check_path(path, "audio path")
@@ -302,8 +317,11 @@ def _load(path, rate_to: int | None) -> tuple[np.ndarray, int, int]:
             # only libmpg123 prints while decoding; silencing is process-wide, so only for MPEG
             with _quiet_native_stderr() if _is_mpeg(sound) else contextlib.nullcontext():
                 header_frames = sound.frames
-                samples, n_read, peak = _read_mono(sound, path, rate_to)
-            rate = int(sound.samplerate)
+                rate = int(sound.samplerate)
+                exact = (compact and sound.subtype in _EXACT_IN_FLOAT32 and sound.channels == 1
+                         and rate_to in (None, rate))
+                samples, n_read, peak = _read_mono(sound, path, rate_to,
+                                                   "float32" if exact else "float64")
             greta_wav = (sound.format == "WAV" and sound.subtype == "PCM_16"
                          and sound.channels == 1 and rate == GRETA_SAMPLE_RATE
                          and rate_to == GRETA_SAMPLE_RATE and sound.endian in ("FILE", "LITTLE"))
@@ -323,17 +341,21 @@ def _load(path, rate_to: int | None) -> tuple[np.ndarray, int, int]:
         _warn_clipped(path, peak)
         if rate_to is None or rate_to == rate:  # resampled blocks were clipped before
             np.clip(samples, -1.0, 1.0, out=samples)
-    if greta_wav:
-        _remember_wav(samples, path)
-    return samples, rate, n_read
+    if rate_to is None:
+        return samples, rate
+    return AudioRead(samples, rate, n_read, path if greta_wav else None)
 
 
 #: id(samples) -> (weak reference to them, the 16 kHz mono PCM16 WAV they are, its stat).
 _WAV_SOURCES: dict[int, tuple] = {}
 
 
-def _remember_wav(samples: np.ndarray, path: Path) -> None:
-    """Remember that ``samples`` are exactly the WAV at ``path``; freeze them so they stay so."""
+def remember_wav(samples: np.ndarray, path) -> None:
+    """Remember that float ``samples`` are exactly the 16 kHz mono 16-bit PCM WAV at ``path``
+    (:attr:`AudioRead.greta_wav`), so that :func:`write_wav` copies the file instead of encoding
+    them again. They are made read-only, so they stay the file's samples; the file must stay
+    as it is on disk too (its size and modification time are checked)."""
+    path = Path(path)
     samples.setflags(write=False)
     key = id(samples)
     stat = path.stat()

@@ -13,7 +13,13 @@ import pytest
 import soundfile
 
 import laughsynth.io.audio as audio
-from laughsynth.io.audio import load_audio, load_audio_resampled, resample, write_wav
+from laughsynth.io.audio import (
+    load_audio,
+    load_audio_resampled,
+    remember_wav,
+    resample,
+    write_wav,
+)
 
 
 def sine(freq_hz, rate, duration_s, amplitude=0.5, channels=1):
@@ -33,7 +39,8 @@ def test_a_file_resampled_in_blocks_equals_the_whole_signal_resampled(tmp_path, 
                                                                       channels):
     path = tmp_path / "a.flac"
     soundfile.write(path, sine(440.0, 44100, 1.3, channels=channels), 44100, subtype="PCM_24")
-    samples, rate, n = load_audio_resampled(path, 16000)
+    read = load_audio_resampled(path, 16000)
+    samples, rate, n = read.samples, read.file_rate, read.n_file_samples
     whole, file_rate = load_audio(path)
     assert (rate, n) == (44100, whole.size) and whole.size == round(1.3 * 44100)
     np.testing.assert_array_equal(samples, resample(whole, 44100, 16000))
@@ -45,7 +52,7 @@ def test_a_loud_float_file_is_clipped_before_resampling_with_one_warning(tmp_pat
     path = tmp_path / "loud.wav"
     soundfile.write(path, sine(300.0, 44100, 0.5, amplitude=1.5), 44100, subtype="FLOAT")
     with pytest.warns(UserWarning, match=r"peak 1\.500"):
-        samples, _, _ = load_audio_resampled(path, 16000)
+        samples = load_audio_resampled(path, 16000).samples
     clipped = np.clip(sine(300.0, 44100, 0.5, amplitude=1.5), -1.0, 1.0)
     np.testing.assert_allclose(samples, resample(clipped.astype(np.float32), 44100, 16000),
                                atol=1e-6)
@@ -55,7 +62,10 @@ def test_a_16khz_mono_pcm16_wav_is_copied_through_byte_for_byte(tmp_path):
     source = tmp_path / "in.wav"
     pcm = (sine(220.0, 16000, 0.7) * 32767).astype(np.int16)
     soundfile.write(source, pcm, 16000, subtype="PCM_16")
-    samples, _, _ = load_audio_resampled(source, 16000)
+    read = load_audio_resampled(source, 16000)
+    assert read.greta_wav == source
+    samples = read.samples.astype(np.float64)  # what a render keeps: Praat's float64 copy
+    remember_wav(samples, read.greta_wav)
     assert not samples.flags.writeable  # frozen, so they stay the file's samples
     out = tmp_path / "out.wav"
     write_wav(out, samples, 16000)
@@ -66,7 +76,9 @@ def test_changed_samples_or_a_changed_file_are_encoded_not_copied(tmp_path):
     source = tmp_path / "in.wav"
     pcm = (sine(220.0, 16000, 0.5) * 32767).astype(np.int16)
     soundfile.write(source, pcm, 16000, subtype="PCM_16")
-    samples, _, _ = load_audio_resampled(source, 16000)
+    read = load_audio_resampled(source, 16000)
+    samples = read.samples
+    remember_wav(samples, read.greta_wav)
     louder = samples * 0.5
     write_wav(tmp_path / "half.wav", louder, 16000)
     np.testing.assert_allclose(soundfile.read(tmp_path / "half.wav")[0], louder, atol=1 / 32767)
@@ -83,7 +95,9 @@ def test_changed_samples_or_a_changed_file_are_encoded_not_copied(tmp_path):
 def test_other_files_are_not_copied_through(tmp_path, subtype, rate, channels):
     source = tmp_path / "in.wav"
     soundfile.write(source, sine(220.0, rate, 0.3, channels=channels), rate, subtype=subtype)
-    samples, _, _ = load_audio_resampled(source, 16000)
+    read = load_audio_resampled(source, 16000)
+    assert read.greta_wav is None
+    samples = read.samples
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         write_wav(tmp_path / "out.wav", samples, 16000)
@@ -101,3 +115,23 @@ def test_a_render_of_a_greta_wav_saves_the_very_same_wav(tmp_path):
         animation = laughsynth.render(example / "laugh.wav", example / "laugh.lab")
     animation.save(tmp_path / "out")
     assert (tmp_path / "out.wav").read_bytes() == (example / "laugh.wav").read_bytes()
+
+
+@pytest.mark.parametrize("subtype", ["PCM_16", "PCM_24", "PCM_U8"])
+def test_integer_pcm_is_held_in_float32_with_the_very_values_float64_reading_gives(tmp_path,
+                                                                                   subtype):
+    path = tmp_path / "in.wav"
+    soundfile.write(path, sine(330.0, 16000, 0.4, amplitude=0.9), 16000, subtype=subtype)
+    read = load_audio_resampled(path, 16000)
+    assert read.samples.dtype == np.float32
+    np.testing.assert_array_equal(read.samples.astype(np.float64),
+                                  soundfile.read(path, dtype="float64")[0])
+
+
+def test_the_laugh_keeps_praats_copy_of_the_samples_not_its_own(tmp_path):
+    from laughsynth.frontend import analyze_laugh
+
+    example = audio.Path(__file__).resolve().parents[2] / "corpora" / "example"
+    laugh = analyze_laugh(example / "laugh.wav", example / "laugh.lab")
+    assert laugh.samples.dtype == np.float64 and not laugh.samples.flags.owndata
+    np.testing.assert_array_equal(laugh.samples, soundfile.read(example / "laugh.wav")[0])

@@ -94,7 +94,7 @@ def test_a_root_an_hour_in_is_found_in_as_few_steps_as_one_near_zero():
         root = ((math.pi / 2 - 0.123) / (2 * math.pi) + n) / 4
         calls = []
 
-        def func(x):
+        def func(x, calls=calls):
             calls.append(1)
             return np.cos(2 * np.pi * 4.0 * x + 0.123)
 
