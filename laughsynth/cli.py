@@ -72,8 +72,12 @@ def _build_parser() -> argparse.ArgumentParser:
                      formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"laughsynth {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
-                                metavar="{render,export,laugh,bml,live,train,analyze,preview,plot}")
+                                metavar="{render,render-batch,export,laugh,bml,live,train,"
+                                "analyze,preview,plot}")
     _add_render(sub)
+    from .cli_batch import add_render_batch
+
+    add_render_batch(sub)
     _add_export(sub)
     _add_laugh(sub)
     _add_bml(sub)
@@ -281,6 +285,12 @@ def _add_train(sub) -> None:
     train.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error",
                        help="what to do with transcript labels no table knows")
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
+    train.add_argument("--workers", type=_bounded(int, 1, 1024, "a whole number"), default=None,
+                       help="processes analysing the laughs (default: the core count)")
+    train.add_argument("--cache", type=_path, default=None, metavar="DIR",
+                       help="prosody cache, by audio content (default: "
+                       "$XDG_CACHE_HOME/laughsynth/prosody)")
+    train.add_argument("--no-cache", action="store_true", help="no prosody cache")
     train.set_defaults(func=_cmd_train)
 
 
@@ -429,12 +439,15 @@ def _tier(text):
 
 
 def _cmd_train(args) -> int:
+    from .train_workers import default_cache_dir
     from .training import train
 
     report = train(
         args.corpus, args.output, seed=args.seed, held_out_fraction=args.held_out,
         fps=args.fps, base_model=args.base_model, tier=_tier(args.tier),
         unknown_labels=args.unknown_labels, progress=not args.no_progress,
+        workers=args.workers,
+        cache_dir=None if args.no_cache else args.cache or default_cache_dir(),
     )
     print(report.text())
     return 0

@@ -158,13 +158,8 @@ def analyze_laugh(audio, transcript, *, fps: float = 25.0,
     else:
         samples, rate, _source = audio_samples(audio)
         duration = samples.size / rate
-    script = transcript_for(transcript, tier=tier, unknown_labels=unknown_labels,
-                            extra_labels=extra_labels)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        script = script.fit_to_duration(duration)
-    for w in caught:  # re-issued so that they point at the caller
-        warnings.warn(str(w.message), UserWarning, stacklevel=2)
+    script = _fitted(transcript_for(transcript, tier=tier, unknown_labels=unknown_labels,
+                                    extra_labels=extra_labels), duration)
     samples = resample(samples, rate, GRETA_SAMPLE_RATE)  # the samples themselves at 16 kHz
     n_frames = n_frames_for(duration, fps)
     step = min(DEFAULT_ANALYSIS_STEP_S, 0.5 / fps)  # what extract_prosody takes by default
@@ -180,4 +175,40 @@ def analyze_laugh(audio, transcript, *, fps: float = 25.0,
         transcript=script, prosody=prosody,
         features=contextual_features(prosody, normalization),
         frame_classes=script.frame_classes(fps, n_frames), fps=fps,
+    )
+
+
+def _fitted(script: Transcript, duration_s: float) -> Transcript:
+    """``script`` fitted to the audio's duration, its warnings pointing at the caller's caller."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        script = script.fit_to_duration(duration_s)
+    for w in caught:  # re-issued so that they point at the caller
+        warnings.warn(str(w.message), UserWarning, stacklevel=3)
+    return script
+
+
+def laugh_from_prosody(prosody: Prosody, duration_s: float, transcript, *,
+                       normalization: FeatureNormalization | None = None, tier=None,
+                       unknown_labels: str = "error",
+                       extra_labels: dict | None = None) -> Laugh:
+    """The :class:`Laugh` :func:`analyze_laugh` gives, from its prosody measured before (a
+    training cache), without the audio: its ``samples`` are empty.
+
+    Parameters
+    ----------
+    prosody : Prosody
+        As :func:`analyze_laugh` measured it (its ``fps`` and frame count are the laugh's).
+    duration_s : float
+        The audio's duration, seconds.
+    transcript, normalization, tier, unknown_labels, extra_labels
+        As for :func:`analyze_laugh`.
+    """
+    script = _fitted(transcript_for(transcript, tier=tier, unknown_labels=unknown_labels,
+                                    extra_labels=extra_labels), float(duration_s))
+    return Laugh(
+        samples=np.zeros(0), sample_rate=GRETA_SAMPLE_RATE, duration_s=float(duration_s),
+        transcript=script, prosody=prosody,
+        features=contextual_features(prosody, normalization),
+        frame_classes=script.frame_classes(prosody.fps, prosody.n_frames), fps=prosody.fps,
     )

@@ -38,6 +38,7 @@ from . import __version__
 from .bundle import ModelBundle, Provenance, UnitSelectionOptions
 from .parameters import BROW_FAPS, CHEEK_FAPS, EYELID_FAPS, HEAD_FAPS, LIP_JAW_FAPS, UPPER_FACE_FAPS
 from .phonemes import PHONEMES
+from .train_workers import COVERAGE_GROUPS, analyse_corpus, single_threaded_blas
 from .validation import check_fps, check_number, check_path, check_seed
 
 LIP_GROUPS: dict[str, tuple[int, ...]] = {
@@ -52,33 +53,8 @@ UPPER_GROUPS: dict[str, tuple[int, ...]] = {
     "eyelids (19-22)": EYELID_FAPS,
     "cheeks (39-42)": CHEEK_FAPS,
 }
-#: The FAP groups whose coverage by the capture is checked and reported.
-COVERAGE_GROUPS: dict[str, tuple[int, ...]] = {
-    "lips/jaw": LIP_JAW_FAPS,
-    "head": HEAD_FAPS,
-    "brows": BROW_FAPS,
-    "eyelids": EYELID_FAPS,
-    "cheeks": CHEEK_FAPS,
-}
 #: Coverage group -> its row of the upper-face table.
 _UPPER_ROW = dict(zip(("head", "brows", "eyelids", "cheeks"), UPPER_GROUPS))
-
-
-@dataclass
-class LaughData:
-    """One corpus laugh on the model's frame grid."""
-
-    name: str
-    classes: np.ndarray  # (n,) 1-based pseudo-phoneme index per frame
-    theta: np.ndarray  # (n, 2) contextual features
-    lips: np.ndarray  # (n, 23) FAPU
-    upper: np.ndarray  # (n, 19) FAPU / 1e-5 rad
-    transcript: object
-    masked: frozenset = frozenset()  # FAP ids the .fap masks in at least one frame
-
-    def covers(self, group: str) -> bool:
-        """Whether the capture masks every FAP of a :data:`COVERAGE_GROUPS` group."""
-        return set(COVERAGE_GROUPS[group]) <= self.masked
 
 
 @dataclass
@@ -153,29 +129,6 @@ class TrainReport:
         if self.output is not None:
             lines.append(f"wrote {self.output}")
         return "\n".join(lines)
-
-
-def _motion_on_grid(animation_file, fps: float, n_frames: int, ids) -> np.ndarray:
-    """Held values of ``ids`` resampled (linearly) from the file's rate onto frames k / fps."""
-    held = animation_file.held()[:, [i - 1 for i in ids]].astype(float)
-    source_t = np.arange(animation_file.n_frames) / animation_file.fps
-    target_t = np.arange(n_frames) / fps
-    if animation_file.n_frames == n_frames and animation_file.fps == fps:
-        return held
-    return np.column_stack([np.interp(target_t, source_t, held[:, c])
-                            for c in range(held.shape[1])])
-
-
-def _laugh_data(recording, fps: float, normalization) -> LaughData:
-    from .frontend import analyze_laugh
-
-    laugh = analyze_laugh(recording.audio_path, recording.transcript, fps=fps,
-                          normalization=normalization)
-    n = laugh.n_frames
-    lips = _motion_on_grid(recording.fap, fps, n, LIP_JAW_FAPS)
-    upper = _motion_on_grid(recording.fap, fps, n, UPPER_FACE_FAPS)
-    return LaughData(recording.name, laugh.frame_classes, laugh.features, lips, upper,
-                     laugh.transcript, frozenset(recording.fap.ever_masked))
 
 
 def _rmse_by_group(truth, predicted, ids, groups) -> dict:
@@ -337,6 +290,12 @@ def _evaluate_upper(train, test, fps, seed, unit_options, plan: _FacePlan,
 
 
 def _corpus_digest(corpus) -> str:
+    """sha256 over the files every used laugh of a corpus was read from (audio, transcript,
+    motion): :func:`_files_digest` of its recordings."""
+    return _files_digest([(rec.name, rec.files) for rec in corpus.recordings])
+
+
+def _files_digest(laughs) -> str:
     """sha256 over the files every used laugh was read from (audio, transcript, motion).
 
     Laughs in name order, each laugh's files in file-name order, each hashed as its name then its
@@ -344,8 +303,8 @@ def _corpus_digest(corpus) -> str:
     the names hold (no glob) and whatever else lies in the directory (``NAME.x.bak``, notes).
     """
     digest = hashlib.sha256()
-    for rec in sorted(corpus.recordings, key=lambda r: r.name):
-        for path in sorted(rec.files, key=lambda p: p.name):
+    for _name, files in sorted(laughs, key=lambda laugh: laugh[0]):
+        for path in sorted(files, key=lambda p: p.name):
             digest.update(path.name.encode())
             digest.update(Path(path).read_bytes())
     return digest.hexdigest()
@@ -353,7 +312,8 @@ def _corpus_digest(corpus) -> str:
 
 def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0.2,
           fps: float = 25.0, base_model=None, tier=None, unknown_labels: str = "error",
-          progress: bool = True, description: str | None = None) -> TrainReport:
+          progress: bool = True, description: str | None = None, workers: int | None = None,
+          cache_dir=None) -> TrainReport:
     """Fit the face models on a corpus and write a model bundle.
 
     Parameters
@@ -374,6 +334,12 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
         Bundle whose rhythmic-movement statistics, body dimensions and episode matrices are
         used. Default: those of ``output_dir`` when it is already a bundle (so retraining keeps
         what ``analyze --into`` fitted), else the shipped defaults.
+    workers : int, optional
+        Processes analysing the laughs (default: the core count; 1: this process only). The
+        bundle is byte-identical whatever the count.
+    cache_dir : path-like, optional
+        Folder of the prosody cache (:class:`laughsynth.train_workers.ProsodyCache`): a laugh
+        whose audio was measured before with the same settings skips Praat. None: no cache.
 
     Raises
     ------
@@ -383,7 +349,6 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
     """
     from .bundle import check_replaceable, write_bundle
     from .features import FeatureNormalization
-    from .io.corpus import load_corpus
 
     fps = check_fps(fps)
     seed = check_seed(seed)
@@ -391,21 +356,25 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
     output = check_path(output_dir, "output model directory")
     check_replaceable(output)  # before any work: never train for minutes, then refuse
     base, rhythm_source = _rhythm_base(base_model, output)
-    corpus = load_corpus(corpus_dir, tier=tier, unknown_labels=unknown_labels)
     normalization = FeatureNormalization()
-    laughs = [_laugh_data(rec, fps, normalization) for rec in _progress(corpus.recordings,
-                                                                          progress)]
+    _root, analysed, skipped, corpus_notes = analyse_corpus(
+        corpus_dir, fps=fps, tier=tier, unknown_labels=unknown_labels,
+        normalization=normalization, workers=workers, cache_dir=cache_dir, progress=progress)
+    laughs = [data for _name, data, _files in analysed]
     plan = _plan_faces(laughs)
-    report = TrainReport(len(laughs), corpus.skipped, _class_frames(laughs), [],
+    report = TrainReport(len(laughs), skipped, _class_frames(laughs), [],
                          coverage={g: sum(d.covers(g) for d in laughs) for g in COVERAGE_GROUPS},
-                         notes=list(corpus.notes) + list(plan.notes), rhythm_source=rhythm_source)
+                         notes=list(corpus_notes) + list(plan.notes), rhythm_source=rhythm_source)
     unit_options = UnitSelectionOptions()
-    _held_out_report(laughs, plan, fps, seed, held_out_fraction, unit_options, report)
+    with single_threaded_blas():  # small solves: a BLAS thread pool only adds its overhead
+        _held_out_report(laughs, plan, fps, seed, held_out_fraction, unit_options, report)
+        lips = _fit_lips([laughs[i] for i in plan.lips]) if plan.lips else None
 
     provenance = Provenance(
         description=description or f"face models trained on corpus '{Path(corpus_dir).name}'",
-        corpus=Path(corpus_dir).name, corpus_sha256=_corpus_digest(corpus),
-        n_laughs=len(laughs), skipped=tuple(corpus.skipped), seed=seed,
+        corpus=Path(corpus_dir).name,
+        corpus_sha256=_files_digest([(name, files) for name, _data, files in analysed]),
+        n_laughs=len(laughs), skipped=tuple(skipped), seed=seed,
         held_out=tuple(report.held_out), held_out_report=_report_record(report),
         laughsynth_version=__version__,
         base_model=None if base_model is None else str(base.path), notes=tuple(report.notes),
@@ -413,7 +382,7 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
     bundle = ModelBundle(
         fps=fps, features=normalization, unit_selection=unit_options, rhythm=base.rhythm,
         body=base.body, episodes=base.episodes, provenance=provenance,
-        lips=_fit_lips([laughs[i] for i in plan.lips]) if plan.lips else None,
+        lips=lips,
         upper_face=(_upper_database([laughs[i] for i in plan.upper], fps, plan.upper_ids)
                     if plan.upper else None),
     )
@@ -431,14 +400,6 @@ def _rhythm_base(base_model, output: Path) -> tuple[ModelBundle, str]:
     if (output / "manifest.json").is_file():
         return read_bundle(output), f"kept from {output}"  # retraining keeps its rhythm
     return ModelBundle(), "shipped defaults"
-
-
-def _progress(recordings, progress: bool):
-    try:
-        from tqdm import tqdm
-    except ImportError:  # the progress bar is a nicety, never a requirement
-        return recordings
-    return tqdm(recordings, desc="analysing laughs", unit="laugh", disable=not progress)
 
 
 def _class_frames(laughs) -> dict:

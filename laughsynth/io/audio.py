@@ -411,8 +411,8 @@ def resample(samples, rate_from, rate_to) -> np.ndarray:
     Returns
     -------
     ndarray of float64
-        About ``n_samples * rate_to / rate_from`` samples; the input itself (as float64, not a
-        copy) when the rates are equal.
+        About ``n_samples * rate_to / rate_from`` samples; the input itself when the rates are
+        equal (not a copy; float32 stays float32).
 
     Raises
     ------
@@ -421,6 +421,9 @@ def resample(samples, rate_from, rate_to) -> np.ndarray:
     """
     rate_from = check_sample_rate(rate_from, "rate_from")
     rate_to = check_sample_rate(rate_to, "rate_to")
+    samples = np.asarray(samples)
+    if rate_from == rate_to and samples.dtype in (np.float32, np.float64):
+        return samples  # no copy: an hour of audio is 460 MB
     samples = np.asarray(samples, dtype=np.float64)
     if rate_from == rate_to:
         return samples

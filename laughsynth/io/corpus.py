@@ -215,6 +215,28 @@ def load_corpus(directory, *, tier=None, unknown_labels: str = "error") -> Corpu
         When the directory is not a path, does not exist, cannot be listed or holds no usable
         laugh at all.
     """
+    root, laughs = corpus_files(directory)
+    corpus = Corpus(root)
+    for name, files in laughs:
+        try:
+            corpus.recordings.append(_load_laugh(name, files, tier, unknown_labels,
+                                                 corpus.notes))
+        except InputError as exc:
+            corpus.skipped.append((name, str(exc)))
+    if not corpus.recordings:
+        raise no_usable_laugh(root, corpus.skipped)
+    return corpus
+
+
+def corpus_files(directory) -> tuple[Path, list[tuple[str, list[Path]]]]:
+    """The corpus directory and its laughs, each a base name with its files, in name order
+    (files without a .fap or audio suffix, such as README.md, are no laugh).
+
+    Raises
+    ------
+    InputError
+        The directory is not a path, does not exist or cannot be listed.
+    """
     root = check_path(directory, "corpus directory")
     if not root.is_dir():
         raise InputError("corpus directory not found", root)
@@ -226,20 +248,21 @@ def load_corpus(directory, *, tier=None, unknown_labels: str = "error") -> Corpu
     except OSError as exc:
         raise InputError(f"cannot list the corpus directory ({exc.strerror or exc})",
                          root) from None
-    corpus = Corpus(root)
-    for name, files in sorted(by_name.items()):
-        suffixes = {p.suffix.lower() for p in files}
-        if not suffixes & ({".fap"} | set(AUDIO_SUFFIXES)):
-            continue  # README.md, notes, ... are not laughs
-        try:
-            corpus.recordings.append(_load_laugh(name, files, tier, unknown_labels,
-                                                 corpus.notes))
-        except InputError as exc:
-            corpus.skipped.append((name, str(exc)))
-    if not corpus.recordings:
-        reasons = "; ".join(f"{n}: {r}" for n, r in corpus.skipped[:3])
-        raise InputError(
-            "no usable laugh (each needs audio, a transcript and a .fap)"
-            + (f" — {reasons}" if reasons else ""), root,
-        )
-    return corpus
+    laughs = [(name, files) for name, files in sorted(by_name.items())
+              if {p.suffix.lower() for p in files} & ({".fap"} | set(AUDIO_SUFFIXES))]
+    return root, laughs
+
+
+def load_laugh(name: str, files: list[Path], *, tier=None, unknown_labels: str = "error"
+               ) -> tuple[Recording, list[str]]:
+    """One laugh of :func:`corpus_files`, every file read and checked, with its notes (motion
+    trimmed or padded); InputError (one line) for its first problem."""
+    notes: list[str] = []
+    return _load_laugh(name, files, tier, unknown_labels, notes), notes
+
+
+def no_usable_laugh(root: Path, skipped) -> InputError:
+    """The error of a corpus without a usable laugh, with the first reasons."""
+    reasons = "; ".join(f"{n}: {r}" for n, r in list(skipped)[:3])
+    return InputError("no usable laugh (each needs audio, a transcript and a .fap)"
+                      + (f" — {reasons}" if reasons else ""), root)
