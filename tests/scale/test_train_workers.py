@@ -1,0 +1,87 @@
+"""Training on every core and the prosody cache: same bundle whatever the worker count or the
+cache, a warm cache skips Praat, and the cache trusts nothing it cannot read."""
+
+from __future__ import annotations
+
+import hashlib
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("sklearn")
+
+import laughsynth.prosody as prosody_module  # noqa: E402
+from laughsynth.prosody import Prosody  # noqa: E402
+from laughsynth.synthetic.corpus import make_bootstrap_corpus  # noqa: E402
+from laughsynth.train_workers import ProsodyCache  # noqa: E402
+from laughsynth.training import train  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def corpus(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("workers") / "corpus"
+    make_bootstrap_corpus(directory, seed=5, n=6)
+    return directory
+
+
+def _bundle_digest(folder: Path) -> str:
+    digest = hashlib.sha256()
+    for path in sorted(folder.rglob("*")):
+        if path.is_file():
+            digest.update(path.relative_to(folder).as_posix().encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+@pytest.mark.slow
+def test_the_bundle_is_byte_identical_whatever_the_workers_and_the_cache(corpus, tmp_path,
+                                                                         monkeypatch):
+    one = train(corpus, tmp_path / "one", workers=1, progress=False).output
+    two = train(corpus, tmp_path / "two", workers=2, progress=False).output
+    assert _bundle_digest(one) == _bundle_digest(two)
+    cache = tmp_path / "cache"
+    cold = train(corpus, tmp_path / "cold", workers=2, cache_dir=cache, progress=False).output
+    assert len(list(cache.glob("*.npz"))) == 6  # one entry per laugh's audio
+    # a warm cache measures nothing: Praat may not be called
+    monkeypatch.setattr(prosody_module.AnalysisSound, "prosody",
+                        lambda *a, **k: pytest.fail("measured despite the cache"))
+    warm = train(corpus, tmp_path / "warm", workers=1, cache_dir=cache, progress=False).output
+    assert _bundle_digest(cold) == _bundle_digest(warm) == _bundle_digest(one)
+
+
+def test_the_cache_key_follows_the_audio_content_not_its_name(tmp_path):
+    first = tmp_path / "a.wav"
+    first.write_bytes(b"RIFF" + bytes(range(256)) * 10)
+    same = tmp_path / "elsewhere.wav"
+    shutil.copy(first, same)
+    edited = tmp_path / "edited.wav"
+    edited.write_bytes(first.read_bytes()[:-1] + b"\x00")
+    key = ProsodyCache.key(first, 25.0)
+    assert ProsodyCache.key(same, 25.0) == key
+    assert ProsodyCache.key(edited, 25.0) != key
+    assert ProsodyCache.key(first, 30.0) != key  # another frame grid: another measurement
+
+
+def test_the_cache_gives_back_what_was_stored_and_nothing_it_cannot_trust(tmp_path):
+    cache = ProsodyCache(tmp_path / "cache")
+    stored = Prosody(25.0, np.array([0.0, 220.5, 230.25]), np.array([40.0, 70.5, 71.0]),
+                     np.linspace(40.0, 71.0, 9), 0.01)
+    cache.store("k1", stored, 0.09)
+    got, duration = cache.load("k1")
+    assert duration == 0.09 and got.fps == 25.0 and got.envelope_step_s == 0.01
+    for name in ("f0_hz", "intensity_db", "envelope_db"):
+        np.testing.assert_array_equal(getattr(got, name), getattr(stored, name))
+    assert cache.load("absent") is None
+    (tmp_path / "cache" / "broken.npz").write_bytes(b"PK\x03\x04 not a zip")
+    assert cache.load("broken") is None
+    # an entry holding an object array would need pickle to read: refused, not unpickled
+    np.savez(tmp_path / "cache" / "objects.npz", fps=25.0, f0_hz=np.array([{}], dtype=object),
+             intensity_db=np.zeros(1), envelope_db=np.zeros(1), envelope_step_s=0.01,
+             duration_s=1.0)
+    assert cache.load("objects") is None
+    np.savez(tmp_path / "cache" / "nan.npz", fps=25.0, f0_hz=np.array([np.nan]),
+             intensity_db=np.zeros(1), envelope_db=np.zeros(1), envelope_step_s=0.01,
+             duration_s=1.0)
+    assert cache.load("nan") is None
