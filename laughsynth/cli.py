@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 from .cli_args import (  # noqa: F401 (output_base and the types are the commands' API too)
@@ -28,6 +29,7 @@ from .io.atomic import terminate_as_exception
 
 _RENDER_EXAMPLES = """examples:
   laughsynth render laugh.wav -t laugh.TextGrid             writes laugh.fap, laugh.bap, laugh.wav
+  laughsynth render laugh.wav --save-transcript laugh.TextGrid   transcribed automatically
   laughsynth render laugh.wav -t laugh.lab -o out/          writes out/laugh.fap, .bap, .wav
   laughsynth render laugh.wav -t laugh.lab --intensity 0.9  a stronger shake than the audio's
   laughsynth render laugh.wav -t laugh.lab --model mymodel  face models trained by 'train'
@@ -72,8 +74,12 @@ def _build_parser() -> argparse.ArgumentParser:
                      formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"laughsynth {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
-                                metavar="{render,export,laugh,bml,live,train,analyze,preview,plot}")
+                                metavar="{render,transcribe,export,laugh,bml,live,train,"
+                                "train-transcriber,analyze,preview,plot}")
+    from .cli_transcribe import add_train_transcriber, add_transcribe
+
     _add_render(sub)
+    add_transcribe(sub)
     _add_export(sub)
     _add_laugh(sub)
     _add_bml(sub)
@@ -81,6 +87,7 @@ def _build_parser() -> argparse.ArgumentParser:
 
     add_live(sub)
     _add_train(sub)
+    add_train_transcriber(sub)
     _add_analyze(sub)
     _add_preview(sub)
     _add_plot(sub)
@@ -95,8 +102,11 @@ def _add_render(sub) -> None:
         epilog=_RENDER_EXAMPLES, formatter_class=_Help,
     )
     render.add_argument("audio", type=_path, help="laugh audio (WAV, FLAC, OGG, MP3)")
-    render.add_argument("--transcript", "-t", type=_path, required=True,
-                        help="pseudo-phoneme transcript (.lab, .TextGrid, Audacity .txt, .json)")
+    render.add_argument("--transcript", "-t", type=_path, default=None,
+                        help="pseudo-phoneme transcript (.lab, .TextGrid, Audacity .txt, .json); "
+                        "default: transcribed from the audio automatically")
+    render.add_argument("--save-transcript", type=_path, default=None, metavar="FILE",
+                        help="keep the automatic transcript as FILE (.TextGrid, .lab, .json)")
     render.add_argument("-o", "--output", default=None,  # a str: Path() drops a trailing "/"
                         help="output base name, or a directory (existing, or ending in '/') "
                         "for DIR/<audio name>; default: the audio's path without its suffix")
@@ -462,11 +472,20 @@ def _cmd_render(args) -> int:
     from .pipeline import render
 
     for path, what in ((args.audio, "audio"), (args.transcript, "transcript")):
+        if path is None:
+            continue
         if not path.exists():
             raise InputError(f"{what} file not found", path)
         if path.is_dir():
             raise InputError(f"{what} is a directory, not a file", path)
     base = output_base(args.output, args.audio)
+    if args.save_transcript is not None:
+        from .cli_transcribe import check_transcript_output
+
+        if args.transcript is not None:
+            raise InputError("--save-transcript keeps an automatic transcript; with "
+                             "--transcript there is none", args.save_transcript)
+        check_transcript_output(args.save_transcript, "--save-transcript")
     if args.model is not None and not args.model.is_dir():
         raise InputError("model directory not found", args.model)
     from .export.outputs import DEFAULT_RENDER_FORMATS, output_paths
@@ -476,7 +495,8 @@ def _cmd_render(args) -> int:
         formats += ("mp4",)
     targets = output_paths(base, formats)
     for target in targets.values():
-        if _same_file(target, args.transcript) or _same_file(target, args.audio) and \
+        if args.transcript is not None and _same_file(target, args.transcript) or \
+                _same_file(target, args.audio) and \
                 target.suffix != ".wav":
             raise InputError("output would overwrite an input; choose another -o", target)
     keep_wav = "wav" in targets and _same_file(targets["wav"], args.audio)
@@ -496,8 +516,17 @@ def _cmd_render(args) -> int:
         warnings.warn(f"--fps {args.fps:g}: Greta plays every file at {GRETA_FPS:g} fps "
                       "whatever its header says (other players read the header)", UserWarning,
                       stacklevel=2)
+    audio, transcript = args.audio, args.transcript
+    if transcript is None:
+        from .frontend import audio_samples
+        from .transcriber import transcribe
+
+        samples, rate, _ = audio_samples(args.audio)  # read once, for both steps
+        audio = (samples, rate)
+        transcript = transcribe(audio)
+        transcript = replace(transcript, source=f"{transcript.source} of {args.audio}")
     animation = render(
-        args.audio, args.transcript, model=args.model, seed=args.seed,
+        audio, transcript, model=args.model, seed=args.seed,
         intensity=args.intensity, velocity=args.velocity, fps=args.fps, tier=_tier(args.tier),
         unknown_labels=args.unknown_labels, body=args.body,
     )
@@ -505,6 +534,8 @@ def _cmd_render(args) -> int:
 
     # the input already is Greta's 16 kHz copy: leave it untouched (the video still has sound)
     written = save_outputs(animation, base, [f for f in formats if not (keep_wav and f == "wav")])
+    if args.transcript is None:
+        _report_automatic(args, transcript)
     if not args.quiet:
         print(f"wrote {', '.join(str(p) for p in written)}"
               + (f" (kept {targets['wav']} as the audio)" if keep_wav else ""))
@@ -517,6 +548,18 @@ def _cmd_render(args) -> int:
             if not args.quiet:
                 print(info.summary())
     return 0
+
+
+def _report_automatic(args, transcript) -> None:
+    """Say on stderr that the transcript was made here (and keep it with --save-transcript)."""
+    from .cli_transcribe import transcript_summary, write_transcript
+
+    kept = ""
+    if args.save_transcript is not None:
+        write_transcript(args.save_transcript, transcript)
+        kept = f"; kept in {args.save_transcript}"
+    print(f"laughsynth: no --transcript: transcribed {args.audio} automatically "
+          f"({transcript_summary(transcript)}{kept})", file=sys.stderr)
 
 
 def _render_summary(animation) -> str:

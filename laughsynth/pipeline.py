@@ -8,6 +8,8 @@ Each stage returns tracks; this module only wires them.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from .body.pd import head_bap_track, torso_from_head, torso_track
 from .bundle import ModelBundle, load_model
 from .timeline import RELEASE_S, Animation, RenderInfo, apply_fade, frame_times, n_frames_for
@@ -20,7 +22,7 @@ BODIES = ("bursts", "paper")
 
 def render(
     audio,
-    transcript,
+    transcript=None,
     *,
     model=None,
     seed: int = 0,
@@ -39,8 +41,10 @@ def render(
     audio : path or (ndarray, float)
         WAV/FLAC/OGG/MP3 file, or mono/multichannel samples in [-1, 1] (or integer PCM) with
         their rate in Hz. Both go through the same intake (mixed to mono, clipped to full scale).
-    transcript : path or Transcript
-        HTK ``.lab``, Praat ``.TextGrid``, Audacity labels (``.txt``) or ``.json``.
+    transcript : path, Transcript or None
+        HTK ``.lab``, Praat ``.TextGrid``, Audacity labels (``.txt``) or ``.json``. None:
+        transcribed from the audio by :func:`laughsynth.transcriber.transcribe` with the
+        shipped transcriber model (``meta.transcript`` then starts with "automatic").
     model : path, ModelBundle or None
         A model bundle directory (read once per process while unchanged), a bundle, or None
         for the shipped default.
@@ -80,6 +84,15 @@ def render(
     seed = check_seed(seed)
     body = check_choice(body, "body", BODIES)
     bundle: ModelBundle = load_model(model)
+    if transcript is None:
+        from .frontend import audio_samples
+        from .transcriber import transcribe
+
+        samples, rate, source = audio_samples(audio)  # read once, for both steps
+        audio = (samples, rate)
+        transcript = transcribe(audio)
+        if source is not None:
+            transcript = replace(transcript, source=f"{transcript.source} of {source}")
     laugh = analyze_laugh(audio, transcript, fps=fps, normalization=bundle.features, tier=tier,
                           unknown_labels=unknown_labels, extra_labels=extra_labels)
 
