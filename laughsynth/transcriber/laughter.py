@@ -4,21 +4,22 @@ A laugh bout is a train of near-identical pulses (Bachorowski et al. 2001: laugh
 repeated, mostly one vowel-like sound per bout; Ruch & Ekman 2001: forced exhalations, 4-6 per
 second) separated by breathy h's or closures. Speech changes its vowel from one syllable to
 the next and links syllables with voiced consonants; music holds voiced notes without breathy
-gaps. Each run of sound (frames apart by less than
-:data:`~laughsynth.transcriber.decode.RUN_SILENCE_S` of silence) is judged whole on its
-intensity peaks:
+gaps. Within each run of sound (frames apart by less than
+:data:`~laughsynth.transcriber.decode.RUN_SILENCE_S` of silence):
 
-* **nuclei**: the intensity peaks the classifier's path puts in exhaled vocalic classes;
-* **breathy gaps**: the share of the stretches between consecutive nuclei that pass through an
-  unvoiced frame (periodicity below :data:`GAP_VOICING`) or dip deep (at least
-  :data:`GAP_DEPTH_DB` below the lower nucleus);
-* **repeated nucleus**: the share of consecutive peaks whose spectra (cepstra c1..c12 averaged
-  over +-20 ms) lie within :data:`NUCLEUS_DISTANCE` of each other (Euclidean, in the features'
-  units of 10 dB);
-* **laughter frames**: the share of the run's frames the classifier put in laughter states.
+* the **nuclei** are the intensity peaks the classifier's path puts in exhaled vocalic classes;
+* two consecutive nuclei are **linked** (two pulses of one bout) when the stretch between them
+  passes through an unvoiced frame (periodicity below :data:`GAP_VOICING`: an h) or dips deep
+  (at least :data:`GAP_DEPTH_DB` below the lower nucleus: a closure), *and* their spectra
+  (cepstra c1..c12 averaged over +-20 ms) lie within :data:`NUCLEUS_DISTANCE` of each other
+  (Euclidean, in the features' units of 10 dB): the same vowel again;
+* a **chain** of at least :data:`MIN_CHAIN` linked nuclei is laughter, from the lowest point of
+  the intensity before its first nucleus to the lowest point after its last (so its h's and
+  the inhalation that closes it are kept); a run holding only two nuclei, linked, is a two-pulse
+  laugh; a run with fewer than two nuclei (one "ha", a lone inhalation) is kept when it is
+  shorter than :data:`MAX_SHORT_RUN_S`.
 
-A run with two or more nuclei is laughter when both shares reach :data:`MIN_SHARE`; a run with
-fewer (one "ha", a lone inhalation) when it is shorter than :data:`MAX_SHORT_RUN_S`.
+Everything else in a run (speech, music, a lone syllable) becomes ``sil``, and is reported.
 These thresholds are set by hand on synthetic trials (``scripts/transcriber_trials.py``), not
 fitted: no recording of speech or music trained them, and a real phonetician should check the
 silenced spans a transcript reports.
@@ -38,11 +39,11 @@ from .segmentation import Landmarks
 #: A valley with periodicity below this is a breathy (h-like) gap.
 GAP_VOICING = 0.45
 #: A valley this far below the lower of its two peaks (dB) is a closure, laughter-like too.
-GAP_DEPTH_DB = 10.0
+GAP_DEPTH_DB = 6.0
 #: Consecutive nuclei closer than this (cepstral distance, units of 10 dB) are the same sound.
 NUCLEUS_DISTANCE = 2.0
-#: Least share of laughter-like gaps and repeated nuclei in a run of laughter.
-MIN_SHARE = 0.5
+#: Least nuclei in a chain of laughter (a run holding only two, linked, is laughter too).
+MIN_CHAIN = 3
 #: A run with fewer than two peaks is laughter only when shorter than this, seconds.
 MAX_SHORT_RUN_S = 1.0
 #: Frames either side of a peak averaged into its nucleus spectrum.
@@ -63,51 +64,78 @@ def _sound_runs(path: np.ndarray, silence: np.ndarray, step_s: float) -> list[tu
     return [(a, b) for a, b in runs]
 
 
-def run_evidence(frames: Frames, landmarks: Landmarks, cepstra: np.ndarray, nucleus: np.ndarray,
-                 first: int, end: int) -> tuple[int, float, float]:
-    """(nuclei, share of laughter-like gaps, share of repeated nuclei) of frames [first, end).
+def nucleus_links(frames: Frames, cepstra: np.ndarray, peaks: np.ndarray) -> np.ndarray:
+    """For each pair of consecutive nuclei: do they look like two pulses of one bout?
 
-    ``nucleus`` marks the frames the path put in exhaled vocalic states: only peaks there are
-    nuclei (the h or nareal onset of a pulse, and an inhalation, may peak too, but they are not
-    the repeated vowel).
+    True when the stretch between them is a breathy or deep gap and their spectra repeat.
     """
-    peaks = landmarks.peaks[(landmarks.peaks >= first) & (landmarks.peaks < end)]
-    peaks = peaks[nucleus[peaks]]
-    if peaks.size < 2:
-        return int(peaks.size), 0.0, 0.0
     env = frames.envelope_db
-    gaps = []
-    for left, right in zip(peaks[:-1], peaks[1:]):
-        valley = left + int(np.argmin(env[left: right + 1]))
-        depth = min(env[left], env[right]) - env[valley]
-        breathy = np.min(frames.periodicity[left: right + 1]) < GAP_VOICING
-        gaps.append(breathy or depth >= GAP_DEPTH_DB)
     n = cepstra.shape[0]
     nuclei = np.array([cepstra[max(p - _NUCLEUS_HALF, 0): min(p + _NUCLEUS_HALF + 1, n)]
                        .mean(axis=0) for p in peaks])
     distance = np.linalg.norm(np.diff(nuclei, axis=0), axis=1)
-    return int(peaks.size), float(np.mean(gaps)), float(np.mean(distance < NUCLEUS_DISTANCE))
+    links = np.zeros(max(peaks.size - 1, 0), dtype=bool)
+    for i, (left, right) in enumerate(zip(peaks[:-1], peaks[1:])):
+        depth = min(env[left], env[right]) - float(np.min(env[left: right + 1]))
+        breathy = float(np.min(frames.periodicity[left: right + 1])) < GAP_VOICING
+        links[i] = (breathy or depth >= GAP_DEPTH_DB) and distance[i] < NUCLEUS_DISTANCE
+    return links
+
+
+def laughter_spans(frames: Frames, peaks: np.ndarray, links: np.ndarray, first: int,
+                   end: int) -> list[tuple[int, int]]:
+    """Frame spans [a, b) of one run that are laughter: chains of linked nuclei.
+
+    A chain of at least :data:`MIN_CHAIN` linked nuclei (or the run's only two nuclei, linked)
+    is laughter; it reaches out to the lowest point of the intensity between its first nucleus
+    and the nucleus before it (its h and the silence before belong to it), and likewise after
+    its last (the inhalation that closes a bout), or to the run's ends.
+    """
+    env = frames.envelope_db
+    spans: list[list[int]] = []
+    last_kept = -2  # index of the last nucleus of the previous chain kept
+    i = 0
+    while i < peaks.size:
+        j = i
+        while j < links.size and links[j]:
+            j += 1
+        length = j - i + 1
+        if length >= MIN_CHAIN or (length == 2 and peaks.size == 2):
+            b = end if j == peaks.size - 1 else \
+                peaks[j] + 1 + int(np.argmin(env[peaks[j] + 1: peaks[j + 1] + 1]))
+            if last_kept == i - 1 and spans:  # two bouts with nothing else between them
+                spans[-1][1] = int(b)
+            else:
+                a = first if i == 0 else \
+                    peaks[i - 1] + int(np.argmin(env[peaks[i - 1]: peaks[i]]))
+                spans.append([int(a), int(b)])
+            last_kept = j
+        i = j + 1
+    return [(a, b) for a, b in spans]
 
 
 def silence_non_laughter(path: np.ndarray, states: tuple[str, ...], frames: Frames,
                          landmarks: Landmarks) -> tuple[np.ndarray, list[tuple[float, float]]]:
-    """The path with every run judged not laughter set to ``sil``, and those runs (seconds)."""
+    """The path with every stretch judged not laughter set to ``sil``, and those stretches
+    (start, end) in seconds."""
     sil = states.index("sil")
     silent = np.array([split_state(s)[0] == "sil" for s in states])[path]
     cepstra = base_features(frames, landmarks)[:, :N_CEPSTRA]
     classes = [split_state(s) for s in states]
     nucleus = np.array([c in VOCALIC and not inhaled for c, inhaled in classes])[path]
-    path = path.copy()
-    silenced = []
+    keep = np.zeros(path.size, dtype=bool)
     for first, end in _sound_runs(path, silent, frames.step_s):
-        n_nuclei, gaps, repeats = run_evidence(frames, landmarks, cepstra, nucleus,
-                                               first, end)
-        if n_nuclei >= 2:
-            laughter = gaps >= MIN_SHARE and repeats >= MIN_SHARE
-        else:
-            laughter = (end - first) * frames.step_s < MAX_SHORT_RUN_S
-        if not laughter:
-            path[first:end] = sil
-            silenced.append(((first - 0.5) * frames.step_s if first else 0.0,
-                             min((end - 0.5) * frames.step_s, frames.duration_s)))
+        peaks = landmarks.peaks[(landmarks.peaks >= first) & (landmarks.peaks < end)]
+        peaks = peaks[nucleus[peaks]]
+        if peaks.size < 2:
+            keep[first:end] = (end - first) * frames.step_s < MAX_SHORT_RUN_S
+            continue
+        for a, b in laughter_spans(frames, peaks, nucleus_links(frames, cepstra, peaks),
+                                   first, end):
+            keep[a:b] = True
+    dropped = ~keep & ~silent
+    path = np.where(dropped, sil, path)
+    silenced = [((a - 0.5) * frames.step_s if a else 0.0,
+                 min((b - 0.5) * frames.step_s, frames.duration_s))
+                for a, b, value in runs_of(dropped) if value]
     return path, silenced
