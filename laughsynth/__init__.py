@@ -30,6 +30,8 @@ _LAZY = {
     "extract_prosody": ("laughsynth.prosody", "extract_prosody"),
     "analyze_laugh": ("laughsynth.frontend", "analyze_laugh"),
     "train": ("laughsynth.training", "train"),
+    "transcribe": ("laughsynth.transcriber.transcribe", "transcribe"),
+    "train_transcriber": ("laughsynth.transcriber.training", "train_transcriber"),
     "RenderInfo": ("laughsynth.timeline", "RenderInfo"),
     "AnimationFile": ("laughsynth.io.mpeg4", "AnimationFile"),
     "Prosody": ("laughsynth.prosody", "Prosody"),

@@ -22,6 +22,8 @@ from .timeline import Animation as Animation
 from .timeline import RenderInfo as RenderInfo
 from .timeline import Track as Track
 from .training import train as train
+from .transcriber.training import train_transcriber as train_transcriber
+from .transcriber.transcribe import transcribe as transcribe
 from .transcript import Segment as Segment
 from .transcript import Transcript as Transcript
 
