@@ -146,6 +146,7 @@ def trial(name, laugh, plan, rate_set, rng, conditions):
     samples = np.clip(x, -1.0, 1.0)
     if "stereo44k" in conditions:
         mono = resample(samples, RATE, 44100)
+        mono = np.clip(mono, -1.0, 1.0)  # resampling a clipped signal rings past full scale
         samples, rate = np.column_stack([mono, 0.7 * mono]), 44100
     result = transcribe_detailed((samples, rate))
     found = find_bursts(result.transcript)
