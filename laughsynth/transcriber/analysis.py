@@ -15,7 +15,8 @@ Measurements (:class:`Frames`):
   fraction of a dB). Floored at 0 dB as :mod:`laughsynth.prosody` floors it.
 * **Spectrum**: a 25 ms Hann window, 512-point FFT, pooled into :data:`N_MEL` mel bands from
   :data:`MEL_LOW_HZ` to :data:`MEL_HIGH_HZ` (log power, dB).
-* **Periodicity** in [0, 1] and **F0** (Hz): the highest peak of the normalized autocorrelation of
+* **Periodicity** in [0, 1] and **F0** (Hz), on the frames that can hold sound (see
+  ``_QUIET_MARGIN_DB``; the others read 0): the highest peak of the normalized autocorrelation of
   a 40 ms Hann-windowed frame between lags of 1/1000 s and 1/75 s (the prosody's pitch range),
   divided by the window's own autocorrelation (Boersma 1993), so a steady vowel reads close to
   1 and noise (an h, an inhalation) close to 0. F0 is 0 where the periodicity is below
@@ -73,6 +74,13 @@ _BLOCK = 1024
 _AC_FFT = 512
 #: Frames more than this many dB below the loudest get no pitch analysis (they are silence).
 _PITCH_RANGE_DB = 60.0
+#: Nor do frames within _QUIET_MARGIN_DB of the quiet level: the 5th percentile of the
+#: intensity, but at least _QUIET_BELOW_TOP_DB under the loudest frame (so a steady tone with no
+#: quiet part is analysed whole). Such frames are silence to the transcriber's gate anyway
+#: (:mod:`laughsynth.transcriber.segmentation` wants sound 6 dB above the floor), and in a
+#: recording with long pauses they are most of the frames.
+_QUIET_MARGIN_DB = 3.0
+_QUIET_BELOW_TOP_DB = 20.0
 #: Praat's reference pressure squared (Pa^2): 10 log10(mean square / 4e-10) dB.
 _REFERENCE = 4e-10
 
@@ -268,9 +276,11 @@ def analyze_frames(samples, sample_rate: int = SAMPLE_RATE, step_s: float = STEP
         spec_frames = _windows(padded, c, half_s)
         spectrum = np.abs(np.fft.rfft(spec_frames * hann_s, N_FFT, axis=1)) ** 2
         mel[first: first + c.size] = 10.0 * np.log10(spectrum @ _MEL_BANK + 1e-12)
-    # only frames that can hold sound get a pitch analysis (the dearest step): a frame more than
-    # _PITCH_RANGE_DB below the loudest is silence to every later step
-    audible = envelope > max(float(envelope.max()) - _PITCH_RANGE_DB, INTENSITY_FLOOR_DB + 1e-9)
+    # only frames that can hold sound get a pitch analysis (the dearest step)
+    top = float(envelope.max())
+    quiet = min(float(np.percentile(envelope, 5.0)), top - _QUIET_BELOW_TOP_DB)
+    audible = ((envelope > max(top - _PITCH_RANGE_DB, INTENSITY_FLOOR_DB + 1e-9))
+               & (envelope > quiet + _QUIET_MARGIN_DB))
     periodicity, lags = _periodicity(x, centres, audible)
     f0 = np.where(periodicity >= VOICING_THRESHOLD, PITCH_RATE / lags, 0.0)
     return Frames(step_s=float(step_s), duration_s=float(duration), envelope_db=envelope,
