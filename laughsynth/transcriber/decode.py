@@ -11,7 +11,8 @@
    :mod:`laughsynth.bursts`) that holds two or more prominent intensity peaks is two pulses the
    path merged: it is cut at the deepest valley between them. A burst whose loudest frame lies
    in its onset (the h before it) has its vowel start moved back to that frame, so every burst's
-   intensity peak lies in its vowel, where the body's pulse and the jaw lock to it.
+   intensity peak lies in its vowel, where the body's pulse and the jaw lock to it. A vocalic
+   segment shorter than :data:`MIN_VOWEL_FRAMES` frames is merged into the segment before it.
 5. **Laughter or something else.** Runs of sound separated by at least
    :data:`RUN_SILENCE_S` of silence are judged whole (:func:`laughter_runs`); those that do not
    look like laughter (speech, music) become ``sil``.
@@ -31,6 +32,9 @@ _IMPOSSIBLE = -1e12
 RUN_SILENCE_S = 0.3
 #: A valley must lie this far (dB) below the lower of the two peaks it separates to split a burst.
 SPLIT_DEPTH_DB = 3.0
+#: Fewest frames of a vocalic segment (30 ms): a shorter one is merged into its neighbour, and a
+#: burst is split only where both pieces keep this many.
+MIN_VOWEL_FRAMES = 3
 
 
 def viterbi(log_emissions: np.ndarray, log_transitions: np.ndarray,
@@ -89,10 +93,12 @@ def lock_bursts(path: np.ndarray, states: tuple[str, ...], envelope_db: np.ndarr
         inside = peaks[(peaks >= start) & (peaks < end)]
         if cut_state is not None:
             for left, right in zip(inside[:-1], inside[1:]):
-                valley = left + 1 + int(np.argmin(envelope_db[left + 1: right])) \
-                    if right - left > 1 else left
+                if right - left < 3:
+                    continue
+                valley = left + 1 + int(np.argmin(envelope_db[left + 1: right]))
                 lower = min(envelope_db[left], envelope_db[right])
-                if right - left >= 3 and lower - envelope_db[valley] >= SPLIT_DEPTH_DB:
+                pieces_long = min(valley - start, end - valley - 1) >= MIN_VOWEL_FRAMES
+                if pieces_long and lower - envelope_db[valley] >= SPLIT_DEPTH_DB:
                     path[valley] = cut_state  # a one-frame closure between two pulses
         # the onset before this vowel: if the burst's loudest frame is there, the vowel starts
         onset_start = start
@@ -102,6 +108,18 @@ def lock_bursts(path: np.ndarray, states: tuple[str, ...], envelope_db: np.ndarr
             loudest = onset_start + int(np.argmax(envelope_db[onset_start:end]))
             if loudest < start:
                 path[loudest:start] = state
+    return path
+
+
+def drop_short_vowels(path: np.ndarray, states: tuple[str, ...]) -> np.ndarray:
+    """Vocalic runs shorter than :data:`MIN_VOWEL_FRAMES` take the state before them (after
+    them at the start): no pulse is that short, and each vocalic segment counts as a burst."""
+    path = path.copy()
+    vocalic = np.array([split_state(s)[0] in VOCALIC for s in states])
+    runs = runs_of(path)
+    for k, (start, end, state) in enumerate(runs):
+        if vocalic[state] and end - start < MIN_VOWEL_FRAMES and len(runs) > 1:
+            path[start:end] = path[start - 1] if start > 0 else runs[k + 1][2]
     return path
 
 

@@ -17,7 +17,9 @@ gaps. Within each run of sound (frames apart by less than
   the intensity before its first nucleus to the lowest point after its last (so its h's and
   the inhalation that closes it are kept); a run holding only two nuclei, linked, is a two-pulse
   laugh; a run with fewer than two nuclei (one "ha", a lone inhalation) is kept when it is
-  shorter than :data:`MAX_SHORT_RUN_S`.
+  shorter than :data:`MAX_SHORT_RUN_S` and holds at least :data:`MIN_SHORT_SOUND_S` of sound
+  (within 20 dB of its loudest) in the short-time (25 ms) spectrum's level: the 85 ms intensity
+  window spreads a click or a pop over 90 ms, the spectrum's does not.
 
 Everything else in a run (speech, music, a lone syllable) becomes ``sil``, and is reported.
 These thresholds are set by hand on synthetic trials (``scripts/transcriber_trials.py``), not
@@ -46,6 +48,12 @@ NUCLEUS_DISTANCE = 2.0
 MIN_CHAIN = 3
 #: A run with fewer than two peaks is laughter only when shorter than this, seconds.
 MAX_SHORT_RUN_S = 1.0
+#: ... and only when it holds at least this much short-time sound, seconds.
+MIN_SHORT_SOUND_S = 0.05
+#: Short-time sound stands this far above the short-time level's 5th percentile, dB, and no
+#: more than _SHORT_SOUND_RANGE_DB below the run's loudest short-time frame.
+_SHORT_SOUND_MARGIN_DB = 6.0
+_SHORT_SOUND_RANGE_DB = 20.0
 #: Frames either side of a peak averaged into its nucleus spectrum.
 _NUCLEUS_HALF = 2
 
@@ -124,11 +132,18 @@ def silence_non_laughter(path: np.ndarray, states: tuple[str, ...], frames: Fram
     classes = [split_state(s) for s in states]
     nucleus = np.array([c in VOCALIC and not inhaled for c, inhaled in classes])[path]
     keep = np.zeros(path.size, dtype=bool)
+    level = 10.0 * np.log10(np.sum(10.0 ** (frames.mel_db / 10.0), axis=1))
+    short_sound = level >= np.percentile(level, 5.0) + _SHORT_SOUND_MARGIN_DB
     for first, end in _sound_runs(path, silent, frames.step_s):
         peaks = landmarks.peaks[(landmarks.peaks >= first) & (landmarks.peaks < end)]
         peaks = peaks[nucleus[peaks]]
         if peaks.size < 2:
-            keep[first:end] = (end - first) * frames.step_s < MAX_SHORT_RUN_S
+            run_level = level[first:end]
+            sounding = short_sound[first:end] & (run_level >= run_level.max()
+                                                 - _SHORT_SOUND_RANGE_DB)
+            keep[first:end] = ((end - first) * frames.step_s < MAX_SHORT_RUN_S
+                               and np.count_nonzero(sounding) * frames.step_s
+                               >= MIN_SHORT_SOUND_S)
             continue
         for a, b in laughter_spans(frames, peaks, nucleus_links(frames, cepstra, peaks),
                                    first, end):

@@ -18,12 +18,14 @@ from ..frontend import audio_samples
 from ..io.audio import resample
 from ..transcript import Transcript
 from .analysis import SAMPLE_RATE, Frames, analyze_frames
-from .decode import decode_states, lock_bursts, to_transcript
+from .decode import decode_states, drop_short_vowels, lock_bursts, to_transcript
 from .features import frame_features
 from .laughter import silence_non_laughter
 from .model import TranscriberModel, load_transcriber
 from .segmentation import Landmarks, find_landmarks
 
+#: Window of the moving mean removed from the samples (DC offset and drift), seconds.
+DC_WINDOW_S = 0.05
 #: The source name of an automatic transcript (``Transcript.source``).
 AUTOMATIC_SOURCE = "automatic transcription"
 
@@ -41,10 +43,31 @@ class Transcription:
 
 
 def prepared(audio) -> tuple[np.ndarray, float, str | None]:
-    """16 kHz mono samples, the original duration (s) and the file name of ``audio``."""
+    """16 kHz mono samples, the original duration (s) and the file name of ``audio``.
+
+    A DC offset or a slow drift (cheap microphones) is removed by subtracting the centred
+    moving mean over :data:`DC_WINDOW_S` (see :func:`remove_dc`).
+    """
     samples, rate, source = audio_samples(audio)
     duration = samples.size / rate
-    return resample(samples, rate, SAMPLE_RATE), duration, source
+    return remove_dc(resample(samples, rate, SAMPLE_RATE)), duration, source
+
+
+def remove_dc(samples16: np.ndarray) -> np.ndarray:
+    """The samples minus their centred moving mean over :data:`DC_WINDOW_S` (fewer samples at
+    the ends).
+
+    A DC offset would otherwise turn the ends of the recording into steps the intensity reads as
+    sound, and shift the zero crossings the features count. The moving mean's response is
+    sinc(f * 50 ms): at most 5 % at 80 Hz and above (below the lowest laugh F0 measured, and
+    well below the mel bands' 80 Hz floor), 1 at 0 Hz; a laugh is left as it is.
+    """
+    half = int(round(0.5 * DC_WINDOW_S * SAMPLE_RATE))
+    sums = np.concatenate([[0.0], np.cumsum(samples16)])
+    index = np.arange(samples16.size)
+    low = np.maximum(index - half, 0)
+    high = np.minimum(index + half + 1, samples16.size)
+    return samples16 - (sums[high] - sums[low]) / (high - low)
 
 
 def analyze_for_transcription(samples16: np.ndarray) -> tuple[Frames, Landmarks, np.ndarray]:
@@ -61,6 +84,7 @@ def transcribe_detailed(audio, *, model=None) -> Transcription:
     frames, landmarks, features = analyze_for_transcription(samples16)
     path = decode_states(transcriber, features, landmarks.sound)
     path = lock_bursts(path, transcriber.states, frames.envelope_db, landmarks.peaks)
+    path = drop_short_vowels(path, transcriber.states)
     path, silenced = silence_non_laughter(path, transcriber.states, frames, landmarks)
     name = AUTOMATIC_SOURCE if source is None else f"{AUTOMATIC_SOURCE} of {source}"
     transcript = to_transcript(path, transcriber.states, frames.step_s, duration, name)

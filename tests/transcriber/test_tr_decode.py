@@ -5,7 +5,7 @@ import itertools
 import numpy as np
 import pytest
 
-from laughsynth.transcriber.decode import lock_bursts, to_transcript, viterbi
+from laughsynth.transcriber.decode import drop_short_vowels, lock_bursts, to_transcript, viterbi
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -48,3 +48,9 @@ def test_a_burst_peaking_in_its_onset_has_its_vowel_moved_there():
     path = np.array([0, 1, 1, 2, 2, 0])
     locked = lock_bursts(path, states, env, np.array([2]))
     assert locked.tolist() == [0, 1, 2, 2, 2, 0]
+
+
+def test_a_vowel_too_short_for_a_pulse_joins_the_segment_before():
+    states = ("sil", "fricative", "a")
+    path = np.array([0, 1, 1, 2, 2, 1, 1, 2, 2, 2, 0])
+    assert drop_short_vowels(path, states).tolist() == [0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 0]

@@ -90,3 +90,16 @@ def test_bad_audio_is_an_input_error(tmp_path):
         transcribe((np.array([np.nan, 0.0]), RATE))
     with pytest.raises(InputError):
         transcribe((np.zeros(100), RATE), model=tmp_path)
+
+
+def test_a_dc_offset_changes_nothing(laugh):
+    _, samples = laugh
+    plain = [round(b.start_s, 2) for b in find_bursts(transcribe((samples, RATE)))]
+    offset = [round(b.start_s, 2) for b in find_bursts(transcribe((samples + 0.3, RATE)))]
+    assert offset == pytest.approx(plain, abs=0.011)
+
+
+def test_a_click_in_silence_is_not_a_burst():
+    quiet = np.random.default_rng(1).normal(0.0, 1e-4, 2 * RATE)
+    quiet[RATE] = 0.9
+    assert transcribe((quiet, RATE)).phonemes == ("sil",)
