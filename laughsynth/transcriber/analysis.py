@@ -11,8 +11,9 @@ Measurements (:class:`Frames`):
 * **Intensity envelope** (dB re 2e-5, samples read as pascal, as Praat reports it): Praat's own
   algorithm (*Sound: To Intensity*, minimum pitch 75 Hz): the mean-subtracted samples squared and
   averaged under a Kaiser window (beta = 2 pi^2 + 1/2) of 6.4 / 75 Hz = 85 ms, so it has the
-  same peaks as the envelope the body's pulses lock to (a test checks it against Praat within a
-  fraction of a dB). Floored at 0 dB as :mod:`laughsynth.prosody` floors it.
+  same peaks as the envelope the body's pulses lock to (a test checks it against Parselmouth on
+  a laugh: median difference 0.05 dB, under 1 dB for 99 % of the frames, the most on the
+  steepest onsets, where the 1 ms blocks below shift the window by up to half a block). Floored at 0 dB as :mod:`laughsynth.prosody` floors it.
 * **Spectrum**: a 25 ms Hann window, 512-point FFT, pooled into :data:`N_MEL` mel bands from
   :data:`MEL_LOW_HZ` to :data:`MEL_HIGH_HZ` (log power, dB).
 * **Periodicity** in [0, 1] and **F0** (Hz), on the frames that can hold sound (see
@@ -170,8 +171,9 @@ def _autocorrelation(frames: np.ndarray, n_fft: int) -> np.ndarray:
     return np.fft.irfft(spectrum.real**2 + spectrum.imag**2, n_fft, axis=1)[:, : n_fft // 2]
 
 
-#: Samples summed into one block of the intensity (1 ms at 16 kHz; the 85 ms window is smooth
-#: enough that weighting whole blocks changes the intensity by far less than 0.01 dB).
+#: Samples summed into one block of the intensity (1 ms at 16 kHz: weighting whole blocks
+#: under the smooth 85 ms window is 16 times cheaper and moves the intensity by a few hundredths
+#: of a dB, up to about 1 dB on the steepest onsets).
 _INTENSITY_BLOCK = 16
 
 

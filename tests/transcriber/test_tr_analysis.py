@@ -59,3 +59,20 @@ def test_other_rates_and_empty_audio_are_refused():
         analyze_frames(np.zeros(100), sample_rate=44100)
     with pytest.raises(InputError):
         analyze_frames(np.zeros(0))
+
+
+def test_intensity_agrees_with_praat_on_a_laugh():
+    import parselmouth
+
+    from laughsynth.synthetic import make_laugh, voices
+    from laughsynth.transcriber.analysis import _intensity_db
+
+    _, x = make_laugh(voices(1, seed=3)[0], seed=1, sample_rate=SAMPLE_RATE)
+    praat = parselmouth.Sound(x, SAMPLE_RATE).to_intensity(minimum_pitch=75.0, time_step=0.01,
+                                                          subtract_mean=True)
+    times, levels = praat.xs(), praat.values[0]
+    # Praat's frame at time t is centred on sample t * rate - 1/2 (0-based)
+    ours = _intensity_db(x, np.rint(times * SAMPLE_RATE - 0.5).astype(int))
+    sound = levels > 30.0
+    difference = np.abs(ours - levels)[sound]
+    assert np.median(difference) < 0.1 and np.percentile(difference, 99) < 1.0

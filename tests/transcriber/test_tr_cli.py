@@ -90,3 +90,10 @@ def test_train_transcriber_on_a_small_corpus(tmp_path, capsys):
 def test_train_transcriber_on_no_corpus(tmp_path, capsys):
     assert main(["train-transcriber", str(tmp_path), "-o", str(tmp_path / "m")]) == 2
     assert "no laugh" in capsys.readouterr().err
+
+
+def test_save_transcript_with_a_bad_suffix_renders_nothing(tmp_path, capsys):
+    status = main(["render", str(EXAMPLE), "-o", f"{tmp_path}/", "--save-transcript",
+                   str(tmp_path / "x.txt")])
+    assert status == 2 and ".TextGrid, .lab or .json" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
