@@ -13,7 +13,8 @@ Measurements (:class:`Frames`):
   averaged under a Kaiser window (beta = 2 pi^2 + 1/2) of 6.4 / 75 Hz = 85 ms, so it has the
   same peaks as the envelope the body's pulses lock to (a test checks it against Parselmouth on
   a laugh: median difference 0.05 dB, under 1 dB for 99 % of the frames, the most on the
-  steepest onsets, where the 1 ms blocks below shift the window by up to half a block). Floored at 0 dB as :mod:`laughsynth.prosody` floors it.
+  steepest onsets, where the 1 ms blocks below shift the window by up to half a block).
+  Floored at 0 dB as :mod:`laughsynth.prosody` floors it.
 * **Spectrum**: a 25 ms Hann window, 512-point FFT, pooled into :data:`N_MEL` mel bands from
   :data:`MEL_LOW_HZ` to :data:`MEL_HIGH_HZ` (log power, dB).
 * **Periodicity** in [0, 1] and **F0** (Hz), on the frames that can hold sound (see
