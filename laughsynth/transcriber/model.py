@@ -158,10 +158,11 @@ def save_model(model: TranscriberModel, path) -> Path:
     from ..validation import check_path
 
     target = check_path(path, "transcriber model directory")
+    if target.exists() and not target.is_dir():
+        raise InputError("exists and is not a directory; choose another -o", target)
     if target.exists():
         others = sorted(p.name for p in target.iterdir()
-                        if p.name not in ("manifest.json", ARRAYS_FILE)) \
-            if target.is_dir() else ["(not a directory)"]
+                        if p.name not in ("manifest.json", ARRAYS_FILE))
         if others:
             raise InputError(f"exists and holds other files ({others[0]}); choose another -o",
                              target)
