@@ -43,6 +43,13 @@ _PREVIEW_EXAMPLES = """examples:
   laughsynth preview out/laugh --sheet sheet.png      only the contact sheet
   laughsynth render laugh.wav -t laugh.lab -o out/ --preview   render, then out/laugh.mp4
 """
+_RETARGET_EXAMPLES = """examples:
+  laughsynth retarget take1.c3d -o take1.fap        markers named FP2.1.../HEAD1... or the default
+                                                    layout laughsynth-face-32
+  laughsynth retarget take1.trc --markerset lab.json -o out/     writes out/take1.fap
+  laughsynth retarget take1.markers.csv --neutral-frame 0 --fps 25 -o take1
+  laughsynth preview take1                          look at it on the preview's face
+"""
 _PLOT_EXAMPLES = """examples:
   laughsynth plot out/laugh -o tracks.png          phonemes from out/laugh.TextGrid|.json|.lab
   laughsynth plot out/laugh -o tracks.png -t corpora/example/laugh.TextGrid
@@ -100,7 +107,8 @@ def _build_parser() -> argparse.ArgumentParser:
                      formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"laughsynth {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
-                                metavar="{render,export,laugh,bml,train,analyze,preview,plot}")
+                                metavar="{render,export,laugh,bml,train,analyze,preview,plot,"
+                                "retarget}")
     _add_render(sub)
     _add_export(sub)
     _add_laugh(sub)
@@ -109,6 +117,7 @@ def _build_parser() -> argparse.ArgumentParser:
     _add_analyze(sub)
     _add_preview(sub)
     _add_plot(sub)
+    _add_retarget(sub)
     return parser
 
 
@@ -462,6 +471,90 @@ def _cmd_train(args) -> int:
         unknown_labels=args.unknown_labels, progress=not args.no_progress,
     )
     print(report.text())
+    return 0
+
+
+def _add_retarget(sub) -> None:
+    retarget = sub.add_parser(
+        "retarget", help="facial marker capture (C3D, TRC, CSV) -> BASE.fap",
+        description="Retarget a facial motion capture to MPEG-4 FAPs: the rigid head motion "
+        "(FAPs 48-50) from the head markers, the FAPU from the neutral face, each FAP from its "
+        "feature point's marker. Short gaps are filled, FAPs whose marker is missing or lost "
+        "for long are left out (unmasked). Writes BASE.fap at the capture's frame rate "
+        "(docs/capture.md).",
+        epilog=_RETARGET_EXAMPLES, formatter_class=_Help,
+    )
+    retarget.add_argument("markers", type=_path, help="marker file: .c3d, .trc, .csv/.tsv/.txt")
+    retarget.add_argument("--markerset", type=_path, default=None, metavar="SET.json",
+                          help="marker set (marker -> MPEG-4 feature point, head markers); "
+                          "default: the markers' own names (FP2.1, HEAD1, ...), else the "
+                          "default layout laughsynth-face-32")
+    retarget.add_argument("-o", "--output", default=None,
+                          help="output BASE(.fap) or directory; default: the marker file's "
+                          "path as NAME.fap")
+    retarget.add_argument("--fps", type=_fps, default=None,
+                          help="frame rate of the .fap, 10 to 120 (default: the capture's; "
+                          "Greta plays every file at 25 fps)")
+    retarget.add_argument("--neutral-frame", type=_seed, default=None, metavar="N",
+                          help="0-based frame of the neutral face (default: the stillest 0.2 s "
+                          "before the laugh: in the transcript's leading silence, else in the "
+                          "first third of the take)")
+    retarget.add_argument("--transcript", "-t", type=_path, default=None,
+                          help="the take's transcript (.lab, .TextGrid, .json; starting with "
+                          "the capture): the neutral face is searched in its leading silence")
+    retarget.add_argument("--up", choices=("auto", "+x", "-x", "+y", "-y", "+z", "-z"),
+                          default="auto", help="the lab axis pointing up (auto: the one "
+                          "nearest to the face's eyes-over-mouth direction)")
+    retarget.add_argument("--units", choices=("mm", "cm", "m"), default=None,
+                          help="length unit of a CSV/TSV without a '# units:' line (default "
+                          "mm); C3D and TRC files state theirs")
+    retarget.add_argument("--capture-fps", type=_bounded(float, 1.0, 10000.0, "a number"),
+                          default=None, metavar="HZ",
+                          help="frame rate of a CSV/TSV that has frame numbers but no time "
+                          "stamps and no '# fps:' line")
+    retarget.add_argument("--lowpass", type=_bounded(float, 0.5, 1000.0, "a number"),
+                          default=None, metavar="HZ",
+                          help="zero-phase low-pass of the trajectories at HZ (default: none)")
+    retarget.add_argument("--max-gap", type=_bounded(float, 0.0, 10.0, "a number"), default=0.1,
+                          metavar="S", help="longest gap filled by interpolation, seconds")
+    retarget.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
+    retarget.set_defaults(func=_cmd_retarget)
+
+
+def _cmd_retarget(args) -> int:
+    from .capture.retarget import capture_name, retarget_file
+    from .io.mpeg4 import MAX_HEADER_FPS
+
+    stem = capture_name(args.markers)
+    base = output_base(args.output, args.markers.with_name(stem + ".c3d"))
+    target = base.with_name(base.name + ".fap")
+    before_s = None
+    if args.transcript is not None:
+        from .capture.corpus import leading_silence_s
+        from .io.transcripts import read_transcript
+
+        # any label but silence is the laugh: unknown labels count as sound
+        before_s = leading_silence_s(read_transcript(args.transcript, unknown="vowel"))
+    result = retarget_file(args.markers, args.markerset, units=args.units,
+                           capture_fps=args.capture_fps, neutral_frame=args.neutral_frame,
+                           neutral_before_s=before_s, up=args.up, lowpass_hz=args.lowpass,
+                           max_gap_s=args.max_gap, name=stem)
+    if not result.ids:
+        raise InputError("no FAP could be measured: " + "; ".join(result.left_out_lines()[:3]),
+                         args.markers)
+    if args.fps is not None:
+        result = result.resampled(args.fps)
+    elif result.fps > MAX_HEADER_FPS:
+        raise InputError(f"the capture runs at {result.fps:g} fps, more than a .fap may say "
+                         f"({MAX_HEADER_FPS:g}): give --fps", args.markers)
+    if result.fps != GRETA_FPS:
+        warnings.warn(f"{target.name} is at {result.fps:g} fps: Greta plays every file at "
+                      f"{GRETA_FPS:g} fps whatever its header says (give --fps 25 for Greta)",
+                      UserWarning, stacklevel=2)
+    result.write(target)
+    if not args.quiet:
+        print(f"wrote {target}")
+        print("  " + result.summary().replace("\n", "\n  "))
     return 0
 
 

@@ -382,6 +382,7 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
         corpus without a usable laugh.
     """
     from .bundle import check_replaceable, write_bundle
+    from .capture.corpus import corpus_marker_motion
     from .features import FeatureNormalization
     from .io.corpus import load_corpus
 
@@ -391,7 +392,8 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
     output = check_path(output_dir, "output model directory")
     check_replaceable(output)  # before any work: never train for minutes, then refuse
     base, rhythm_source = _rhythm_base(base_model, output)
-    corpus = load_corpus(corpus_dir, tier=tier, unknown_labels=unknown_labels)
+    corpus = load_corpus(corpus_dir, tier=tier, unknown_labels=unknown_labels,
+                         marker_motion=corpus_marker_motion)  # captures retargeted on the fly
     normalization = FeatureNormalization()
     laughs = [_laugh_data(rec, fps, normalization) for rec in _progress(corpus.recordings,
                                                                           progress)]

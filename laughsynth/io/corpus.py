@@ -11,6 +11,11 @@ tools may have CRLF line endings, blank lines, runs of spaces and a last frame a
 structure (header, token counts, integers, frame numbers) is still checked. A laugh whose
 ``.fap`` never masks any of the 23 lip/jaw FAPs is skipped: it carries no mouth motion.
 
+The motion may instead be a marker capture, ``NAME.c3d``, ``NAME.trc`` or ``NAME.markers.csv``
+(``.markers.tsv``), when the caller gives ``marker_motion``, the function that retargets it
+(``train`` passes :func:`laughsynth.capture.corpus_marker_motion`); the result is checked as a
+``.fap`` is. A laugh with both a ``.fap`` and a capture uses the ``.fap`` (with a note).
+
 Motion that lasts a little longer or shorter than its audio (within :data:`MOTION_TOLERANCE_S`
 or :data:`MOTION_TOLERANCE_FRACTION` of the audio, whichever is larger) is trimmed or padded to
 the audio's frames: frame k at k / fps for every k / fps <= the audio's duration, the renderer's
@@ -32,6 +37,8 @@ from ..validation import check_path
 
 AUDIO_SUFFIXES = (".wav", ".flac", ".ogg", ".mp3")
 TRANSCRIPT_SUFFIXES = (".lab", ".textgrid", ".json")
+#: Marker captures a laugh's motion may be instead of a .fap (retargeted by ``marker_motion``).
+MARKER_SUFFIXES = (".c3d", ".trc", ".markers.csv", ".markers.tsv")
 #: Motion may differ from its audio's duration by this much, seconds, or by
 #: :data:`MOTION_TOLERANCE_FRACTION` of the audio's duration, whichever is larger (a render's
 #: 0.5 s return to neutral and a frame fit in it).
@@ -57,7 +64,9 @@ class Recording:
         The motion, trimmed or padded to the audio's frames at the file's own frame rate.
     transcript_path, fap_path, bap_path : Path or None
         The files read for ``transcript``, ``fap`` and ``bap`` (``bap_path`` None without a
-        ``.bap``).
+        ``.bap``); ``fap_path`` is the marker capture when ``fap`` was retargeted from one.
+    other_paths : tuple of Path
+        Other files the motion was read with (a corpus marker set).
     motion_adjusted_s : float
         Seconds the ``.fap`` as read was padded (> 0) or trimmed (< 0) to last the audio; 0.0
         when it already did.
@@ -73,12 +82,13 @@ class Recording:
     fap_path: Path | None = None
     bap_path: Path | None = None
     motion_adjusted_s: float = 0.0
+    other_paths: tuple = ()
 
     @property
     def files(self) -> list[Path]:
         """Every file this laugh was read from (audio, transcript, motion)."""
-        return [p for p in (self.audio_path, self.transcript_path, self.fap_path, self.bap_path)
-                if p is not None]
+        return [p for p in (self.audio_path, self.transcript_path, self.fap_path, self.bap_path,
+                            *self.other_paths) if p is not None]
 
 
 @dataclass
@@ -145,26 +155,52 @@ def _adjustment_note(name: str, path: Path, motion_s: float, duration_s: float,
     return f"{name}: {path.name} lasts {motion_s:.2f} s, the audio {duration_s:.2f} s: {how}"
 
 
-def _laugh_files(files: list[Path], name: str):
-    """The audio, transcript, .fap and optional .bap among the files of one laugh."""
+def _is_capture(path: Path) -> bool:
+    return path.name.lower().endswith(MARKER_SUFFIXES)
+
+
+def _laugh_name(path: Path) -> str:
+    """``NAME`` of ``NAME.wav``, ``NAME.fap``, ``NAME.markers.csv``, ..."""
+    lowered = path.name.lower()
+    for suffix in (".markers.csv", ".markers.tsv"):
+        if lowered.endswith(suffix):
+            return path.name[:-len(suffix)]
+    return path.stem
+
+
+def _motion_file(files: list[Path], name: str, notes: list[str]) -> Path:
+    """The .fap, else the one marker capture, of one laugh."""
+    faps = [p for p in files if p.suffix.lower() == ".fap"]
+    captures = [p for p in files if _is_capture(p)]
+    if faps and captures:
+        notes.append(f"{name}: {faps[0].name} used, "
+                     f"{', '.join(p.name for p in captures)} not retargeted")
+    if faps or not captures:
+        return _one(faps, "motion (.fap)", name)
+    return _one(captures, "marker capture", name)
+
+
+def _laugh_files(files: list[Path], name: str, notes: list[str]):
+    """The audio, transcript, motion (.fap or a capture) and optional .bap of one laugh."""
     audio = _one([p for p in files if p.suffix.lower() in AUDIO_SUFFIXES], "audio", name)
     script = _one([p for p in files if p.suffix.lower() in TRANSCRIPT_SUFFIXES], "transcript",
                   name)
-    fap = _one([p for p in files if p.suffix.lower() == ".fap"], "motion (.fap)", name)
+    fap = _motion_file(files, name, notes)
     baps = [p for p in files if p.suffix.lower() == ".bap"]
     if len(baps) > 1:
         raise InputError(f"several .bap files ({', '.join(p.name for p in baps)})")
     return audio, script, fap, (baps[0] if baps else None)
 
 
-def _load_laugh(name: str, files: list[Path], tier, unknown_labels: str, notes: list[str]
-                ) -> Recording:
+def _load_laugh(name: str, files: list[Path], tier, unknown_labels: str, notes: list[str],
+                marker_motion=None) -> Recording:
     """One laugh, every file read and checked; InputError (one line) for the first problem."""
     from .audio import load_audio
     from .mpeg4 import read_bap, read_fap
     from .transcripts import read_transcript
 
-    audio, script_path, fap_path, bap_path = _laugh_files(files, name)
+    laugh_notes: list[str] = []
+    audio, script_path, fap_path, bap_path = _laugh_files(files, name, laugh_notes)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # clipping and transcript fitting: said at render time
         samples, rate = load_audio(audio)
@@ -172,12 +208,19 @@ def _load_laugh(name: str, files: list[Path], tier, unknown_labels: str, notes: 
         del samples
         script = read_transcript(script_path, tier=tier, unknown=unknown_labels)
         script = script.fit_to_duration(duration)
-    fap = read_fap(fap_path, strict=False)
+    other_paths: list[Path] = []
+    if _is_capture(fap_path):
+        if marker_motion is None:
+            raise InputError(f"{fap_path.name}: a marker capture; give load_corpus a "
+                             "marker_motion function (train does) to retarget it")
+        fap, capture_notes, other_paths = marker_motion(fap_path, script)
+        laugh_notes += capture_notes
+    else:
+        fap = read_fap(fap_path, strict=False)
     if not set(fap.ever_masked) & set(LIP_JAW_FAPS):
         raise InputError(f"{fap_path.name}: masks none of the lip/jaw FAPs (3-13, 16-17, 51-60)")
     motion_s = fap.duration_s
     fap, adjusted_s = fit_motion(fap, duration, fap_path)
-    laugh_notes = []
     if abs(adjusted_s) * fap.fps > 1 + 1e-9:  # a frame's difference is rounding, not news
         laugh_notes.append(_adjustment_note(name, fap_path, motion_s, duration, adjusted_s))
     bap = None
@@ -189,10 +232,11 @@ def _load_laugh(name: str, files: list[Path], tier, unknown_labels: str, notes: 
             laugh_notes.append(_adjustment_note(name, bap_path, bap_s, duration, bap_adjusted_s))
     notes += laugh_notes  # only for a laugh that is kept
     return Recording(name, audio, script, fap, bap, duration, script_path, fap_path, bap_path,
-                     motion_adjusted_s=adjusted_s)
+                     motion_adjusted_s=adjusted_s, other_paths=tuple(other_paths))
 
 
-def load_corpus(directory, *, tier=None, unknown_labels: str = "error") -> Corpus:
+def load_corpus(directory, *, tier=None, unknown_labels: str = "error",
+                marker_motion=None) -> Corpus:
     """Pair and check every laugh of a corpus directory.
 
     Parameters
@@ -202,6 +246,10 @@ def load_corpus(directory, *, tier=None, unknown_labels: str = "error") -> Corpu
         TextGrid tier of the pseudo-phonemes.
     unknown_labels : {"error", "vowel", "sil"}
         How unknown transcript labels are treated (an error skips that laugh).
+    marker_motion : callable, optional
+        ``marker_motion(path, transcript) -> (AnimationFile, notes, other files)``: retargets a
+        laugh's marker capture (:func:`laughsynth.capture.corpus_marker_motion`). Without it, a
+        laugh whose only motion is a capture is skipped.
 
     Returns
     -------
@@ -222,24 +270,24 @@ def load_corpus(directory, *, tier=None, unknown_labels: str = "error") -> Corpu
     try:
         for path in sorted(root.iterdir()):
             if not path.name.startswith(".") and path.is_file():
-                by_name.setdefault(path.stem, []).append(path)
+                by_name.setdefault(_laugh_name(path), []).append(path)
     except OSError as exc:
         raise InputError(f"cannot list the corpus directory ({exc.strerror or exc})",
                          root) from None
     corpus = Corpus(root)
     for name, files in sorted(by_name.items()):
         suffixes = {p.suffix.lower() for p in files}
-        if not suffixes & ({".fap"} | set(AUDIO_SUFFIXES)):
-            continue  # README.md, notes, ... are not laughs
+        if not suffixes & ({".fap"} | set(AUDIO_SUFFIXES)) and not any(map(_is_capture, files)):
+            continue  # README.md, notes, markerset.json, ... are not laughs
         try:
             corpus.recordings.append(_load_laugh(name, files, tier, unknown_labels,
-                                                 corpus.notes))
+                                                 corpus.notes, marker_motion))
         except InputError as exc:
             corpus.skipped.append((name, str(exc)))
     if not corpus.recordings:
         reasons = "; ".join(f"{n}: {r}" for n, r in corpus.skipped[:3])
         raise InputError(
-            "no usable laugh (each needs audio, a transcript and a .fap)"
+            "no usable laugh (each needs audio, a transcript and a .fap or a marker capture)"
             + (f" — {reasons}" if reasons else ""), root,
         )
     return corpus
