@@ -385,7 +385,8 @@ def _trc_header(lines: list[str], path):
     unit, scale = _unit_scale(header.get("units", ""), path)
     names = [c.strip() for c in lines[3].split("\t")[2:] if c.strip()]
     declared = header.get("nummarkers")
-    if declared is not None and declared.isdigit() and int(declared) != len(names):
+    if declared is not None and re.fullmatch("[0-9]{1,9}", declared) and \
+            int(declared) != len(names):
         raise InputError(f"line 4: {len(names)} marker names, the header's NumMarkers is "
                          f"{declared}", path)
     return float(rate_text), unit, scale, names

@@ -306,13 +306,20 @@ def make_marker_corpus(out_dir, *, n: int = 12, seed: int = 0, fmt: str = "c3d",
     out_dir = check_path(out_dir, "out_dir")
     fmt = check_choice(fmt, "fmt", tuple(_MARKER_SUFFIX))
     fap_dir = None if fap_dir is None else check_path(fap_dir, "fap_dir")
+    specs = laugh_specs(n, seed)
+    endings = (".wav", ".TextGrid", ".fap", _MARKER_SUFFIX[fmt])
+    ours = {f"{spec.name}{ending}" for spec in specs for ending in endings}
     written = []
     for folder in (out_dir, fap_dir):
         if folder is not None:
-            _refuse_foreign(folder)
-            folder.mkdir(parents=True, exist_ok=True)
+            _refuse_other_laughs(folder, ours)
+            try:
+                folder.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise InputError(f"cannot create the folder ({exc.strerror or exc})",
+                                 folder) from None
     with tempfile.TemporaryDirectory(prefix=".scratch-", dir=out_dir) as scratch:
-        for spec in laugh_specs(n, seed):
+        for spec in specs:
             _plan, (wav, grid, fap) = make_laugh_files(spec, out_dir, Path(scratch))
             motion = read_fap(fap)
             capture = face_marker_trajectories(
@@ -334,15 +341,19 @@ def make_marker_corpus(out_dir, *, n: int = 12, seed: int = 0, fmt: str = "c3d",
     return written
 
 
-def _refuse_foreign(folder: Path) -> None:
-    """Refuse a folder that is not a directory or holds files other than a corpus'."""
+_LAUGH_FILE_ENDINGS = (".wav", ".flac", ".ogg", ".mp3", ".lab", ".textgrid", ".json", ".fap",
+                       ".bap", ".c3d", ".trc", ".markers.csv", ".markers.tsv")
+
+
+def _refuse_other_laughs(folder: Path, ours: set) -> None:
+    """Refuse a folder that is not a directory or holds laugh files this run would not
+    rewrite (a stale corpus would mix with the new one)."""
     if not folder.exists():
         return
     if not folder.is_dir():
         raise InputError("exists and is not a directory", folder)
-    kinds = (".wav", ".textgrid", ".fap", ".c3d", ".trc", ".csv", ".lab", ".json", ".bap")
-    foreign = [p.name for p in folder.iterdir() if p.is_file() and not p.name.startswith(".")
-               and p.suffix.lower() not in kinds]
-    if foreign:
-        raise InputError(f"holds other files (e.g. {foreign[0]}); choose an empty folder",
-                         folder)
+    stale = sorted(p.name for p in folder.iterdir() if p.is_file() and p.name not in ours
+                   and p.name.lower().endswith(_LAUGH_FILE_ENDINGS))
+    if stale:
+        raise InputError(f"holds {len(stale)} other laugh files (e.g. {stale[0]}); empty it or "
+                         "choose another folder", folder)
