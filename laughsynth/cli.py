@@ -486,12 +486,10 @@ def _add_retarget(sub) -> None:
     )
     retarget.add_argument("markers", type=_path, help="marker file: .c3d, .trc, .csv/.tsv/.txt")
     retarget.add_argument("--markerset", type=_path, default=None, metavar="SET.json",
-                          help="marker set (marker -> MPEG-4 feature point, head markers); "
-                          "default: the markers' own names (FP2.1, HEAD1, ...), else the "
-                          "default layout laughsynth-face-32")
+                          help="marker -> MPEG-4 feature point, head markers (default: the "
+                          "names' own, FP2.1, HEAD1..., else the layout laughsynth-face-32)")
     retarget.add_argument("-o", "--output", default=None,
-                          help="output BASE(.fap) or directory; default: the marker file's "
-                          "path as NAME.fap")
+                          help="output BASE(.fap) or directory (default: NAME.fap beside)")
     retarget.add_argument("--fps", type=_fps, default=None,
                           help="frame rate of the .fap, 10 to 120 (default: the capture's; "
                           "Greta plays every file at 25 fps)")
@@ -522,39 +520,24 @@ def _add_retarget(sub) -> None:
 
 
 def _cmd_retarget(args) -> int:
-    from .capture.retarget import capture_name, retarget_file
-    from .io.mpeg4 import MAX_HEADER_FPS
+    from .capture.retargeting import capture_name, retarget_file
 
     stem = capture_name(args.markers)
-    base = output_base(args.output, args.markers.with_name(stem + ".c3d"))
-    target = base.with_name(base.name + ".fap")
-    before_s = None
-    if args.transcript is not None:
-        from .capture.corpus import leading_silence_s
-        from .io.transcripts import read_transcript
-
-        # any label but silence is the laugh: unknown labels count as sound
-        before_s = leading_silence_s(read_transcript(args.transcript, unknown="vowel"))
+    target = output_base(args.output, args.markers.with_name(stem + ".c3d"))
+    target = target.with_name(target.name + ".fap")
     result = retarget_file(args.markers, args.markerset, units=args.units,
-                           capture_fps=args.capture_fps, neutral_frame=args.neutral_frame,
-                           neutral_before_s=before_s, up=args.up, lowpass_hz=args.lowpass,
-                           max_gap_s=args.max_gap, name=stem)
-    if not result.ids:
-        raise InputError("no FAP could be measured: " + "; ".join(result.left_out_lines()[:3]),
-                         args.markers)
+                           capture_fps=args.capture_fps, transcript=args.transcript,
+                           neutral_frame=args.neutral_frame, up=args.up,
+                           lowpass_hz=args.lowpass, max_gap_s=args.max_gap, name=stem)
     if args.fps is not None:
         result = result.resampled(args.fps)
-    elif result.fps > MAX_HEADER_FPS:
-        raise InputError(f"the capture runs at {result.fps:g} fps, more than a .fap may say "
-                         f"({MAX_HEADER_FPS:g}): give --fps", args.markers)
     if result.fps != GRETA_FPS:
         warnings.warn(f"{target.name} is at {result.fps:g} fps: Greta plays every file at "
                       f"{GRETA_FPS:g} fps whatever its header says (give --fps 25 for Greta)",
                       UserWarning, stacklevel=2)
     result.write(target)
     if not args.quiet:
-        print(f"wrote {target}")
-        print("  " + result.summary().replace("\n", "\n  "))
+        print(f"wrote {target}\n  " + result.summary().replace("\n", "\n  "))
     return 0
 
 

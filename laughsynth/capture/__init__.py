@@ -10,7 +10,7 @@ learns from and the preview shows (``docs/capture.md`` documents every step):
 * :mod:`~laughsynth.capture.gaps`: short gaps filled, long ones reported (:func:`fill_gaps`);
 * :mod:`~laughsynth.capture.rigid`: the rigid head motion per frame (:func:`kabsch`);
 * :mod:`~laughsynth.capture.neutral`: the neutral frames, the head frame, the FAPU;
-* :mod:`~laughsynth.capture.retarget`: the whole chain (:func:`retarget`,
+* :mod:`~laughsynth.capture.retargeting`: the whole chain (:func:`retarget`,
   :func:`retarget_file`), giving a :class:`Retargeting` (``.write(path)`` writes a .fap);
 * :mod:`~laughsynth.capture.corpus`: captures in a training corpus
   (:func:`corpus_marker_motion`).
@@ -36,8 +36,8 @@ _LAZY = {
     "kabsch": "rigid",
     "euler_zyx": "rigid",
     "Retargeting": "result",
-    "retarget": "retarget",
-    "retarget_file": "retarget",
+    "retarget": "retargeting",
+    "retarget_file": "retargeting",
     "corpus_marker_motion": "corpus",
     "FAP_DEFINITIONS": "points",
 }
@@ -61,7 +61,7 @@ if TYPE_CHECKING:
     )
     from .points import FAP_DEFINITIONS
     from .result import Retargeting
-    from .retarget import retarget, retarget_file
+    from .retargeting import retarget, retarget_file
     from .rigid import euler_zyx, kabsch
 
 

@@ -15,18 +15,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from .markerset import read_markerset
-from .retarget import retarget_file
+from .retargeting import retarget_file
 
 #: The corpus directory's marker set, when it has one.
 CORPUS_MARKERSET = "markerset.json"
-
-
-def leading_silence_s(transcript) -> float | None:
-    """Seconds of ``sil`` before the first sound of ``transcript`` (None when it has none)."""
-    for segment in transcript.segments:
-        if segment.phoneme != "sil":
-            return float(segment.start)
-    return None
 
 
 def corpus_marker_motion(path, transcript):
@@ -44,6 +36,6 @@ def corpus_marker_motion(path, transcript):
     path = Path(path)
     set_path = path.parent / CORPUS_MARKERSET
     markerset = read_markerset(set_path) if set_path.is_file() else None
-    result = retarget_file(path, markerset, neutral_before_s=leading_silence_s(transcript))
+    result = retarget_file(path, markerset, transcript=transcript)
     note = result.corpus_note()
     return result.animation_file(), [note] if note else [], [set_path] if markerset else []

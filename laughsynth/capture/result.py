@@ -162,10 +162,26 @@ class Retargeting:
 
     def write(self, path) -> Path:
         """Write the FAPs as a .fap (written whole or not at all; a neutral last frame is
-        appended when the capture does not end at rest)."""
+        appended when the capture does not end at rest).
+
+        Raises
+        ------
+        InputError
+            No FAP was measured, or the frame rate is over what a .fap header may say (resample
+            first, :meth:`resampled`).
+        """
+        from ..errors import InputError
         from ..io.atomic import atomic_paths
+        from ..io.mpeg4 import MAX_HEADER_FPS
 
         path = check_path(path, "output .fap")
+        where = self.source or path
+        if not self.ids:
+            raise InputError("no FAP could be measured: " + "; ".join(self.left_out_lines()[:3]),
+                             where)
+        if self.fps > MAX_HEADER_FPS:
+            raise InputError(f"the capture runs at {self.fps:g} fps, more than a .fap header may "
+                             f"say ({MAX_HEADER_FPS:g}): resample it (--fps)", where)
         with atomic_paths([path]) as (temp,):
             write_animation_file(temp, "fap", self.name, self.fps, self.ids, self.values)
         return path

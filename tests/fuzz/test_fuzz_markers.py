@@ -18,7 +18,7 @@ from hypothesis import event, given
 from hypothesis import strategies as st
 
 from laughsynth.capture.markerset import read_markerset
-from laughsynth.capture.retarget import retarget
+from laughsynth.capture.retargeting import retarget
 from laughsynth.errors import InputError
 from laughsynth.io.markers import (
     MAX_ABS_METRES,

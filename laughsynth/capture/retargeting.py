@@ -257,13 +257,31 @@ def capture_name(path) -> str:
 
 
 def retarget_file(path, markerset=None, *, units: str | None = None,
-                  capture_fps: float | None = None, **options) -> Retargeting:
+                  capture_fps: float | None = None, transcript=None,
+                  **options) -> Retargeting:
     """Read a marker file (:func:`~laughsynth.io.markers.read_markers`) and :func:`retarget` it.
 
     ``markerset`` may be a :class:`MarkerSet` or the path of a marker-set JSON file; ``units``
-    and ``capture_fps`` are for CSV/TSV tables; ``options`` are :func:`retarget`'s.
+    and ``capture_fps`` are for CSV/TSV tables; ``transcript`` (a path, or a
+    :class:`~laughsynth.transcript.Transcript`) starting with the capture: the neutral frames are
+    searched in its leading silence; ``options`` are :func:`retarget`'s.
     """
     if markerset is not None and not isinstance(markerset, MarkerSet):
         markerset = read_markerset(markerset)
+    if transcript is not None:
+        if not hasattr(transcript, "segments"):
+            from ..io.transcripts import read_transcript
+
+            # any label but silence is the laugh: unknown ones count as sound
+            transcript = read_transcript(transcript, unknown="vowel")
+        options["neutral_before_s"] = leading_silence_s(transcript)
     markers = read_markers(path, units=units, fps=capture_fps)
     return retarget(markers, markerset, **options)
+
+
+def leading_silence_s(transcript) -> float | None:
+    """Seconds of ``sil`` before the first sound of ``transcript`` (None when it has none)."""
+    for segment in transcript.segments:
+        if segment.phoneme != "sil":
+            return float(segment.start)
+    return None
