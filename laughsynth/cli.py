@@ -486,16 +486,16 @@ def _add_retarget(sub) -> None:
     )
     retarget.add_argument("markers", type=_path, help="marker file: .c3d, .trc, .csv/.tsv/.txt")
     retarget.add_argument("--markerset", type=_path, default=None, metavar="SET.json",
-                          help="marker -> MPEG-4 feature point, head markers (default: the "
-                          "names' own, FP2.1, HEAD1..., else the layout laughsynth-face-32)")
+                          help="marker -> MPEG-4 feature point, head markers; None: the "
+                          "names' own (FP2.1, HEAD1...), else the layout laughsynth-face-32")
     retarget.add_argument("-o", "--output", default=None,
-                          help="output BASE(.fap) or directory (default: NAME.fap beside)")
+                          help="output BASE(.fap) or directory; None: NAME.fap beside the markers")
     retarget.add_argument("--fps", type=_fps, default=None,
-                          help="frame rate of the .fap, 10 to 120 (default: the capture's; "
-                          "Greta plays every file at 25 fps)")
+                          help="frame rate of the .fap, 10 to 120; None: the capture's (Greta "
+                          "plays every file at 25 fps)")
     retarget.add_argument("--neutral-frame", type=_seed, default=None, metavar="N",
-                          help="0-based frame of the neutral face (default: the stillest 0.2 s "
-                          "before the laugh: in the transcript's leading silence, else in the "
+                          help="0-based frame of the neutral face; None: the stillest 0.2 s "
+                          "before the laugh (in the transcript's leading silence, else in the "
                           "first third of the take)")
     retarget.add_argument("--transcript", "-t", type=_path, default=None,
                           help="the take's transcript (.lab, .TextGrid, .json; starting with "
@@ -504,15 +504,15 @@ def _add_retarget(sub) -> None:
                           default="auto", help="the lab axis pointing up (auto: the one "
                           "nearest to the face's eyes-over-mouth direction)")
     retarget.add_argument("--units", choices=("mm", "cm", "m"), default=None,
-                          help="length unit of a CSV/TSV without a '# units:' line (default "
-                          "mm); C3D and TRC files state theirs")
+                          help="length unit of a CSV/TSV without a '# units:' line; None: mm "
+                          "(C3D and TRC files state theirs)")
     retarget.add_argument("--capture-fps", type=_bounded(float, 1.0, 10000.0, "a number"),
                           default=None, metavar="HZ",
                           help="frame rate of a CSV/TSV that has frame numbers but no time "
                           "stamps and no '# fps:' line")
     retarget.add_argument("--lowpass", type=_bounded(float, 0.5, 1000.0, "a number"),
                           default=None, metavar="HZ",
-                          help="zero-phase low-pass of the trajectories at HZ (default: none)")
+                          help="zero-phase low-pass of the trajectories at HZ; None: none")
     retarget.add_argument("--max-gap", type=_bounded(float, 0.0, 10.0, "a number"), default=0.1,
                           metavar="S", help="longest gap filled by interpolation, seconds")
     retarget.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")

@@ -270,11 +270,14 @@ def match_markers(markerset: MarkerSet, names, source=None) -> MarkerMatch:
     """Match ``markerset`` to the capture's marker ``names`` and name every missing or unmapped
     marker.
 
+    A marker-set name that matches two capture markers (``A:CHIN`` and ``B:CHIN``) is missing
+    (ambiguous), as is one that matches none.
+
     Raises
     ------
     InputError
         Fewer than :data:`MIN_HEAD_MARKERS` head markers or no feature-point marker are in the
-        capture (the message lists the missing ones), or a name matches two markers.
+        capture (the message lists the missing ones).
     """
     names = list(names)
     exact = {n: i for i, n in enumerate(names)}

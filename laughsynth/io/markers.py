@@ -75,7 +75,6 @@ SUFFIXES = (".c3d", ".trc", ".csv", ".tsv", ".txt")
 _AXIS_COLUMN = re.compile(r"^(.+?)[ _.:]([xyzXYZ])$")
 _TIME_COLUMNS = ("time", "time_s", "t", "time (s)")
 _FRAME_COLUMNS = ("frame", "frame#", "frames", "frame_number")
-_GAP_TEXT = ("", "nan", "NaN", "NAN")
 
 
 @dataclass(frozen=True)
@@ -187,24 +186,31 @@ def _text(path: Path, what: str) -> str:
         raise InputError(f"line {line}: not a UTF-8 text file", path) from None
 
 
-def _row_values(cells: list[str], width: int, line_no: int, path) -> np.ndarray:
-    """``width`` numbers from ``cells`` (missing trailing cells and gap tokens are NaN)."""
+def _cell_value(cell: str) -> float:
+    text = cell.strip()
+    if not text:
+        return math.nan
+    try:
+        return float(text)  # also 'nan' and 'NaN', the gaps some tools write
+    except ValueError:
+        return float(text.strip('"'))
+
+
+def _row_values(cells: list[str], width: int, line_no: int, path) -> list[float]:
+    """``width`` numbers from ``cells`` (missing trailing cells and empty cells are NaN)."""
     if len(cells) > width:
-        extra = [c for c in cells[width:] if c.strip()]
-        if extra:
+        if any(c.strip() for c in cells[width:]):
             raise InputError(f"line {line_no}: {len(cells)} cells, the header names {width}",
                              path)
         cells = cells[:width]
-    texts = [c.strip().strip('"') for c in cells]
-    texts = ["nan" if t in _GAP_TEXT else t for t in texts] + ["nan"] * (width - len(texts))
     try:
-        values = np.array(texts, dtype=float)
+        values = [_cell_value(c) for c in cells]
     except ValueError:
-        bad = next(t for t in texts if not _is_number(t))
+        bad = next(c.strip() for c in cells if not _is_number(c.strip().strip('"') or "0"))
         raise InputError(f"line {line_no}: {bad[:24]!r} is not a number", path) from None
-    if np.isinf(values).any():
+    if any(math.isinf(v) for v in values):
         raise InputError(f"line {line_no}: a value is infinite", path)
-    return values
+    return values + [math.nan] * (width - len(values))
 
 
 def _is_number(text: str) -> bool:
@@ -271,7 +277,7 @@ def _grid_positions(rows: list[np.ndarray], index: np.ndarray, n_markers: int,
     _check_size(n_frames, n_markers, path)
     positions = np.full((n_frames, n_markers, 3), np.nan)
     if rows:
-        positions[index] = np.stack(rows).reshape(len(rows), n_markers, 3)
+        positions[index] = np.array(rows, dtype=float).reshape(len(rows), n_markers, 3)
     return positions
 
 
