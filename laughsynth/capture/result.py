@@ -132,8 +132,8 @@ class Retargeting:
         by_reason: dict[str, list[int]] = {}
         for fap, reason in sorted(self.left_out.items()):
             by_reason.setdefault(reason, []).append(fap)
-        return [f"FAPs {_id_ranges(faps)} left out: {reason}" for reason, faps in
-                by_reason.items()]
+        return [f"FAP{'s' if len(faps) > 1 else ''} {_id_ranges(faps)} left out: {reason}"
+                for reason, faps in by_reason.items()]
 
     def summary(self) -> str:
         """Several lines: frames, coverage, neutral, FAPU, notes, what was left out."""

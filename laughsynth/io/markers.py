@@ -127,7 +127,7 @@ def _unit_scale(text: str, source) -> tuple[str, float]:
     return unit, UNITS[unit]
 
 
-def _check_names(names, source) -> tuple[str, ...]:
+def _valid_names(names, source) -> tuple[str, ...]:
     names = tuple(str(n).strip() for n in names)
     if not names:
         raise InputError("holds no marker", source)
@@ -149,7 +149,7 @@ def _check_names(names, source) -> tuple[str, ...]:
     return names
 
 
-def _check_size(n_frames: int, n_markers: int, source) -> None:
+def _refuse_oversize(n_frames: int, n_markers: int, source) -> None:
     if n_frames * n_markers > MAX_POINT_SAMPLES:
         raise InputError(f"{n_frames} frames of {n_markers} markers are more than the "
                          f"{MAX_POINT_SAMPLES} marker positions accepted", source)
@@ -158,7 +158,7 @@ def _check_size(n_frames: int, n_markers: int, source) -> None:
 def _finish(names, fps, positions: np.ndarray, unit: str, scale: float,
             source) -> MarkerTrajectories:
     """Checked trajectories in metres: zeros and invalid samples as NaN, coordinates bounded."""
-    names = _check_names(names, source)
+    names = _valid_names(names, source)
     fps = check_number(fps, "frame rate", low=MIN_CAPTURE_FPS, high=MAX_CAPTURE_FPS,
                        source=source)
     if positions.shape[0] < 2:
@@ -274,7 +274,7 @@ def _rate_from_times(times, index, path) -> float:
 def _grid_positions(rows: list[np.ndarray], index: np.ndarray, n_markers: int,
                     path) -> np.ndarray:
     n_frames = int(index[-1]) + 1 if index.size else 0
-    _check_size(n_frames, n_markers, path)
+    _refuse_oversize(n_frames, n_markers, path)
     positions = np.full((n_frames, n_markers, 3), np.nan)
     if rows:
         positions[index] = np.array(rows, dtype=float).reshape(len(rows), n_markers, 3)
@@ -360,7 +360,7 @@ def read_marker_table(path, *, units: str | None = None,
         rate = check_number(rate, "frame rate", low=MIN_CAPTURE_FPS, high=MAX_CAPTURE_FPS,
                             source=path)
     width = lead + 3 * len(names)
-    _check_names(names, path)
+    _valid_names(names, path)
     rows, frames, times = [], [], []
     for line_no in range(number + 1, len(lines) + 1):
         line = lines[line_no - 1]
@@ -370,7 +370,7 @@ def read_marker_table(path, *, units: str | None = None,
         rows.append(values[lead:])
         frames.append(values[frame_col] if frame_col is not None else np.nan)
         times.append(values[time_col] if time_col is not None else np.nan)
-        _check_size(len(rows), len(names), path)
+        _refuse_oversize(len(rows), len(names), path)
     if len(rows) < 2:
         raise InputError(f"holds {len(rows)} data row(s); a capture needs at least 2", path)
     index, rate = _frame_grid(np.array(frames) if frame_col is not None else None,
@@ -406,7 +406,7 @@ def read_trc(path) -> MarkerTrajectories:
     rate, unit, scale, names = _trc_header(lines, path)
     rate = check_number(rate, "TRC DataRate", low=MIN_CAPTURE_FPS, high=MAX_CAPTURE_FPS,
                         source=path)
-    _check_names(names, path)
+    _valid_names(names, path)
     width = 2 + 3 * len(names)
     rows, frames, times = [], [], []
     for line_no in range(6, len(lines) + 1):
@@ -418,7 +418,7 @@ def read_trc(path) -> MarkerTrajectories:
         rows.append(values[2:])
         frames.append(values[0])
         times.append(values[1])
-        _check_size(len(rows), len(names), path)
+        _refuse_oversize(len(rows), len(names), path)
     if len(rows) < 2:
         raise InputError(f"holds {len(rows)} data row(s); a capture needs at least 2", path)
     frames_arr, times_arr = np.array(frames), np.array(times)
@@ -453,7 +453,7 @@ def _c3d_frames(reader, path, size: int) -> np.ndarray:
     if n_frames < 1:
         raise InputError(f"the C3D header gives frames {int(reader.first_frame)} to "
                          f"{int(reader.last_frame)}", path)
-    _check_size(min(n_frames, size // max(frame_bytes, 1)), n_points, path)
+    _refuse_oversize(min(n_frames, size // max(frame_bytes, 1)), n_points, path)
     frames = [points[:, :4].copy() for _, points, _ in reader.read_frames(copy=False)]
     if not frames:
         raise InputError("the C3D file holds no frame", path)

@@ -59,7 +59,7 @@ def test_every_move_agrees_with_the_preview_and_with_the_retargeting():
 
 def test_head_down_brings_the_nose_down_in_the_lab():
     ids = [48, 49, 50]
-    for fap, check in ((48, lambda d: d[2] < 0), (49, None), (50, None)):
+    for fap in (48, 49, 50):
         values = np.zeros((2, 3))
         values[1, ids.index(fap)] = 10000.0
         capture = face_marker_trajectories(ids, values, 25.0, noise_m=0.0, sway_m=0.0,
