@@ -29,7 +29,13 @@ import numpy as np
 
 from ..errors import InputError
 from ..validation import check_nonnegative, check_number, check_unit_interval
-from .harmonics import Harmonics, band_limit_gain, harmonics_for_controls, playable_f1
+from .harmonics import (
+    PASSBAND_FRACTION,
+    Harmonics,
+    band_limit_gain,
+    harmonics_for_controls,
+    playable_f1,
+)
 
 #: Default duration (seconds) of the amplitude ramp when the intensity changes while playing.
 DEFAULT_RAMP_S = 0.1
@@ -105,15 +111,15 @@ def _extend_carries(pieces: tuple, fps, known: list) -> list:
         carries.append(Carry(zero, zero))
     for n in range(len(carries), len(pieces)):
         previous, piece = pieces[n - 1], pieces[n]
-        at = np.array([piece.from_s])
-        w = _ramp_weight(previous, at)[0]
+        # plain floats: a live player extends the carries in the frame after each change
+        w = _weight_at(previous, piece.from_s)
         kept, faded = {}, {}
         for part in PARTS:
             before: Harmonics = getattr(previous, part)
             played = ((1.0 - w) * carries[n - 1].kept[part]
-                      + w * before.amplitudes * band_limit_gain(before.frequencies_hz, fps))
+                      + w * before.amplitudes * _gains_at(before.frequencies_hz, fps))
             in_force = getattr(piece, part + "_from").amplitudes
-            gain_new = band_limit_gain(getattr(piece, part).frequencies_hz, fps)
+            gain_new = _gains_at(getattr(piece, part).frequencies_hz, fps)
             kept[part] = np.minimum(played, in_force * gain_new)
             faded[part] = played - kept[part]
         carries.append(Carry(kept, faded))
@@ -315,8 +321,6 @@ def with_end(movement, end_s: float, release_s: float | None = None):
 
 def _gain_at(frequency_hz: float, fps) -> float:
     """:func:`~laughsynth.body.harmonics.band_limit_gain` of one frequency, in plain floats."""
-    from .harmonics import PASSBAND_FRACTION
-
     if fps is None:
         return 1.0
     freq = abs(frequency_hz)
@@ -326,6 +330,11 @@ def _gain_at(frequency_hz: float, fps) -> float:
     edge = PASSBAND_FRACTION * nyquist
     x = min(max((freq - edge) / (nyquist - edge), 0.0), 1.0)
     return 0.5 * (1.0 + math.cos(math.pi * x))
+
+
+def _gains_at(frequencies_hz, fps) -> np.ndarray:
+    """:func:`_gain_at` of each of a few frequencies."""
+    return np.array([_gain_at(float(f), fps) for f in frequencies_hz])
 
 
 def _weight_at(piece: Piece, t: float) -> float:
@@ -401,12 +410,21 @@ def with_phase_distance(movement, phase_distance_rad: float, *, at_time_s: float
         at = movement.start_s + 1e-9  # nothing has played: shift from the very start
     pieces = tuple(p for p in movement.pieces if p.from_s <= at) or movement.pieces[:1]
     current = pieces[-1]
-    phases = current.shoulder.phases_rad
+    tau = at - movement.start_s + movement.t_min_s
+    # a shift still under way (called again before it ended): its piece runs faster than the
+    # frequencies it returns to, those of the piece after it, which this change replaces
+    later = [p for p in movement.pieces if p.from_s > at]
+    base = (later[0] if later else current).shoulder.frequencies_hz
+    frequencies = current.shoulder.frequencies_hz
+    # the phases at the base frequencies that give the harmonics' phases now
+    phases = current.shoulder.phases_rad + 2 * np.pi * (frequencies - base) * tau
     delta = float(np.angle(np.exp(1j * (target - (phases[1] - phases[0])))))
     if abs(delta) < 1e-12:
-        return movement
-    tau = at - movement.start_s + movement.t_min_s
-    base = current.shoulder.frequencies_hz
+        if not later:
+            return movement
+        settled = Harmonics(current.shoulder.amplitudes, base, current.shoulder.phases_rad)
+        return movement.copy_with(pieces=pieces + (
+            _change_piece(current, settled, current.torso, at, tau, DEFAULT_RAMP_S),))
     faster = Harmonics(current.shoulder.amplitudes,
                        np.array([base[0], base[1] + delta / (2 * np.pi * shift)]),
                        current.shoulder.phases_rad)
