@@ -55,6 +55,13 @@ _PREVIEW_EXAMPLES = """examples:
   laughsynth preview out/laugh --sheet sheet.png      only the contact sheet
   laughsynth render laugh.wav -t laugh.lab -o out/ --preview   render, then out/laugh.mp4
 """
+_RETARGET_EXAMPLES = """examples:
+  laughsynth retarget take1.c3d -o take1.fap        markers named FP2.1.../HEAD1... or the default
+                                                    layout laughsynth-face-32
+  laughsynth retarget take1.trc --markerset lab.json -o out/     writes out/take1.fap
+  laughsynth retarget take1.markers.csv --neutral-frame 0 --fps 25 -o take1
+  laughsynth preview take1                          look at it on the preview's face
+"""
 _PLOT_EXAMPLES = """examples:
   laughsynth plot out/laugh -o tracks.png          phonemes from out/laugh.TextGrid|.json|.lab
   laughsynth plot out/laugh -o tracks.png -t corpora/example/laugh.TextGrid
@@ -75,7 +82,7 @@ def _build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"laughsynth {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
                                 metavar="{render,transcribe,export,laugh,bml,live,train,"
-                                "train-transcriber,analyze,preview,plot}")
+                                "train-transcriber,analyze,preview,plot,retarget}")
     from .cli_transcribe import add_train_transcriber, add_transcribe
 
     _add_render(sub)
@@ -91,6 +98,7 @@ def _build_parser() -> argparse.ArgumentParser:
     _add_analyze(sub)
     _add_preview(sub)
     _add_plot(sub)
+    _add_retarget(sub)
     return parser
 
 
@@ -447,6 +455,73 @@ def _cmd_train(args) -> int:
         unknown_labels=args.unknown_labels, progress=not args.no_progress,
     )
     print(report.text())
+    return 0
+
+
+def _add_retarget(sub) -> None:
+    retarget = sub.add_parser(
+        "retarget", help="facial marker capture (C3D, TRC, CSV) -> BASE.fap",
+        description="Retarget a facial motion capture to MPEG-4 FAPs: the rigid head motion "
+        "(FAPs 48-50) from the head markers, the FAPU from the neutral face, each FAP from its "
+        "feature point's marker. Short gaps are filled, FAPs whose marker is missing or lost "
+        "for long are left out (unmasked). Writes BASE.fap at the capture's frame rate "
+        "(docs/capture.md).",
+        epilog=_RETARGET_EXAMPLES, formatter_class=_Help,
+    )
+    retarget.add_argument("markers", type=_path, help="marker file: .c3d, .trc, .csv/.tsv/.txt")
+    retarget.add_argument("--markerset", type=_path, default=None, metavar="SET.json",
+                          help="marker -> MPEG-4 feature point, head markers; None: the "
+                          "names' own (FP2.1, HEAD1...), else the layout laughsynth-face-32")
+    retarget.add_argument("-o", "--output", default=None,
+                          help="output BASE(.fap) or directory; None: NAME.fap beside the markers")
+    retarget.add_argument("--fps", type=_fps, default=None,
+                          help="frame rate of the .fap, 10 to 120; None: the capture's (Greta "
+                          "plays every file at 25 fps)")
+    retarget.add_argument("--neutral-frame", type=_seed, default=None, metavar="N",
+                          help="0-based frame of the neutral face; None: the stillest 0.2 s "
+                          "before the laugh (in the transcript's leading silence, else in the "
+                          "first third of the take)")
+    retarget.add_argument("--transcript", "-t", type=_path, default=None,
+                          help="the take's transcript (.lab, .TextGrid, .json; starting with "
+                          "the capture): the neutral face is searched in its leading silence")
+    retarget.add_argument("--up", choices=("auto", "+x", "-x", "+y", "-y", "+z", "-z"),
+                          default="auto", help="the lab axis pointing up (auto: the one "
+                          "nearest to the face's eyes-over-mouth direction)")
+    retarget.add_argument("--units", choices=("mm", "cm", "m"), default=None,
+                          help="length unit of a CSV/TSV without a '# units:' line; None: mm "
+                          "(C3D and TRC files state theirs)")
+    retarget.add_argument("--capture-fps", type=_bounded(float, 1.0, 10000.0, "a number"),
+                          default=None, metavar="HZ",
+                          help="frame rate of a CSV/TSV that has frame numbers but no time "
+                          "stamps and no '# fps:' line")
+    retarget.add_argument("--lowpass", type=_bounded(float, 0.5, 1000.0, "a number"),
+                          default=None, metavar="HZ",
+                          help="zero-phase low-pass of the trajectories at HZ; None: none")
+    retarget.add_argument("--max-gap", type=_bounded(float, 0.0, 10.0, "a number"), default=0.1,
+                          metavar="S", help="longest gap filled by interpolation, seconds")
+    retarget.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
+    retarget.set_defaults(func=_cmd_retarget)
+
+
+def _cmd_retarget(args) -> int:
+    from .capture.retargeting import capture_name, retarget_file
+
+    stem = capture_name(args.markers)
+    target = output_base(args.output, args.markers.with_name(stem + ".c3d"))
+    target = target.with_name(target.name + ".fap")
+    result = retarget_file(args.markers, args.markerset, units=args.units,
+                           capture_fps=args.capture_fps, transcript=args.transcript,
+                           neutral_frame=args.neutral_frame, up=args.up,
+                           lowpass_hz=args.lowpass, max_gap_s=args.max_gap, name=stem)
+    if args.fps is not None:
+        result = result.resampled(args.fps)
+    if result.fps != GRETA_FPS:
+        warnings.warn(f"{target.name} is at {result.fps:g} fps: Greta plays every file at "
+                      f"{GRETA_FPS:g} fps whatever its header says (give --fps 25 for Greta)",
+                      UserWarning, stacklevel=2)
+    result.write(target)
+    if not args.quiet:
+        print(f"wrote {target}\n  " + result.summary().replace("\n", "\n  "))
     return 0
 
 
