@@ -560,7 +560,8 @@ def _cmd_render(args) -> int:
         if args.transcript is not None:
             raise InputError("--save-transcript keeps an automatic transcript; with "
                              "--transcript there is none", args.save_transcript)
-        check_transcript_output(args.save_transcript, "--save-transcript")
+        check_transcript_output(args.save_transcript, "--save-transcript",
+                                created_folder=base.parent)
     if args.model is not None and not args.model.is_dir():
         raise InputError("model directory not found", args.model)
     from .export.outputs import DEFAULT_RENDER_FORMATS, output_paths

@@ -23,12 +23,17 @@ _TRAIN_EXAMPLES = """examples:
 """
 
 
-def check_transcript_output(path: Path, option: str) -> Path:
-    """Refuse an output transcript path whose suffix no writer has, or whose folder is missing."""
+def check_transcript_output(path: Path, option: str, created_folder: Path | None = None) -> Path:
+    """Refuse an output transcript path whose suffix no writer has, or whose folder is missing.
+
+    ``created_folder`` is a folder the command makes before it writes the transcript (render's
+    ``-o DIR/``), so a transcript may go there though it does not exist yet.
+    """
     if path.suffix.lower() not in TRANSCRIPT_OUTPUTS:
         raise InputError(f"{option}: write a .TextGrid, .lab or .json transcript, not "
                          f"{path.suffix or 'a name without a suffix'}", path)
-    if not path.parent.is_dir():
+    if not path.parent.is_dir() and not (
+            created_folder is not None and path.parent.resolve() == created_folder.resolve()):
         raise InputError(f"{option}: the folder does not exist", path)
     if path.is_dir():
         raise InputError(f"{option}: is a directory", path)

@@ -97,3 +97,18 @@ def test_save_transcript_with_a_bad_suffix_renders_nothing(tmp_path, capsys):
                    str(tmp_path / "x.txt")])
     assert status == 2 and ".TextGrid, .lab or .json" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_save_transcript_may_go_into_the_folder_render_makes(tmp_path, capsys):
+    out = tmp_path / "new"
+    kept = out / "laugh.lab"
+    assert main(["render", str(EXAMPLE), "-o", f"{out}/", "--save-transcript", str(kept),
+                 "-q"]) == 0
+    assert (out / "laugh.fap").is_file() and len(read_transcript(kept)) > 3
+
+
+def test_save_transcript_into_another_missing_folder_is_refused(tmp_path, capsys):
+    status = main(["render", str(EXAMPLE), "-o", f"{tmp_path}/new/", "--save-transcript",
+                   str(tmp_path / "elsewhere" / "laugh.lab")])
+    assert status == 2 and "folder does not exist" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
