@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 from .cli_args import (  # noqa: F401 (output_base and the types are the commands' API too)
@@ -28,6 +29,7 @@ from .io.atomic import terminate_as_exception
 
 _RENDER_EXAMPLES = """examples:
   laughsynth render laugh.wav -t laugh.TextGrid             writes laugh.fap, laugh.bap, laugh.wav
+  laughsynth render laugh.wav --save-transcript laugh.TextGrid   transcribed automatically
   laughsynth render laugh.wav -t laugh.lab -o out/          writes out/laugh.fap, .bap, .wav
   laughsynth render laugh.wav -t laugh.lab --intensity 0.9  a stronger shake than the audio's
   laughsynth render laugh.wav -t laugh.lab --model mymodel  face models trained by 'train'
@@ -53,6 +55,13 @@ _PREVIEW_EXAMPLES = """examples:
   laughsynth preview out/laugh --sheet sheet.png      only the contact sheet
   laughsynth render laugh.wav -t laugh.lab -o out/ --preview   render, then out/laugh.mp4
 """
+_RETARGET_EXAMPLES = """examples:
+  laughsynth retarget take1.c3d -o take1.fap        markers named FP2.1.../HEAD1... or the default
+                                                    layout laughsynth-face-32
+  laughsynth retarget take1.trc --markerset lab.json -o out/     writes out/take1.fap
+  laughsynth retarget take1.markers.csv --neutral-frame 0 --fps 25 -o take1
+  laughsynth preview take1                          look at it on the preview's face
+"""
 _PLOT_EXAMPLES = """examples:
   laughsynth plot out/laugh -o tracks.png          phonemes from out/laugh.TextGrid|.json|.lab
   laughsynth plot out/laugh -o tracks.png -t corpora/example/laugh.TextGrid
@@ -72,12 +81,14 @@ def _build_parser() -> argparse.ArgumentParser:
                      formatter_class=_Help)
     parser.add_argument("--version", action="version", version=f"laughsynth {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
-                                metavar="{render,render-batch,export,laugh,bml,live,train,"
-                                "analyze,preview,plot}")
-    _add_render(sub)
+                                metavar="{render,render-batch,transcribe,export,laugh,bml,live,"
+                                "train,train-transcriber,analyze,preview,plot,retarget}")
     from .cli_batch import add_render_batch
+    from .cli_transcribe import add_train_transcriber, add_transcribe
 
+    _add_render(sub)
     add_render_batch(sub)
+    add_transcribe(sub)
     _add_export(sub)
     _add_laugh(sub)
     _add_bml(sub)
@@ -85,9 +96,11 @@ def _build_parser() -> argparse.ArgumentParser:
 
     add_live(sub)
     _add_train(sub)
+    add_train_transcriber(sub)
     _add_analyze(sub)
     _add_preview(sub)
     _add_plot(sub)
+    _add_retarget(sub)
     return parser
 
 
@@ -99,8 +112,11 @@ def _add_render(sub) -> None:
         epilog=_RENDER_EXAMPLES, formatter_class=_Help,
     )
     render.add_argument("audio", type=_path, help="laugh audio (WAV, FLAC, OGG, MP3)")
-    render.add_argument("--transcript", "-t", type=_path, required=True,
-                        help="pseudo-phoneme transcript (.lab, .TextGrid, Audacity .txt, .json)")
+    render.add_argument("--transcript", "-t", type=_path, default=None,
+                        help="pseudo-phoneme transcript (.lab, .TextGrid, Audacity .txt, .json); "
+                        "default: transcribed from the audio automatically")
+    render.add_argument("--save-transcript", type=_path, default=None, metavar="FILE",
+                        help="keep the automatic transcript as FILE (.TextGrid, .lab, .json)")
     render.add_argument("-o", "--output", default=None,  # a str: Path() drops a trailing "/"
                         help="output base name, or a directory (existing, or ending in '/') "
                         "for DIR/<audio name>; default: the audio's path without its suffix")
@@ -453,6 +469,73 @@ def _cmd_train(args) -> int:
     return 0
 
 
+def _add_retarget(sub) -> None:
+    retarget = sub.add_parser(
+        "retarget", help="facial marker capture (C3D, TRC, CSV) -> BASE.fap",
+        description="Retarget a facial motion capture to MPEG-4 FAPs: the rigid head motion "
+        "(FAPs 48-50) from the head markers, the FAPU from the neutral face, each FAP from its "
+        "feature point's marker. Short gaps are filled, FAPs whose marker is missing or lost "
+        "for long are left out (unmasked). Writes BASE.fap at the capture's frame rate "
+        "(docs/capture.md).",
+        epilog=_RETARGET_EXAMPLES, formatter_class=_Help,
+    )
+    retarget.add_argument("markers", type=_path, help="marker file: .c3d, .trc, .csv/.tsv/.txt")
+    retarget.add_argument("--markerset", type=_path, default=None, metavar="SET.json",
+                          help="marker -> MPEG-4 feature point, head markers; None: the "
+                          "names' own (FP2.1, HEAD1...), else the layout laughsynth-face-32")
+    retarget.add_argument("-o", "--output", default=None,
+                          help="output BASE(.fap) or directory; None: NAME.fap beside the markers")
+    retarget.add_argument("--fps", type=_fps, default=None,
+                          help="frame rate of the .fap, 10 to 120; None: the capture's (Greta "
+                          "plays every file at 25 fps)")
+    retarget.add_argument("--neutral-frame", type=_seed, default=None, metavar="N",
+                          help="0-based frame of the neutral face; None: the stillest 0.2 s "
+                          "before the laugh (in the transcript's leading silence, else in the "
+                          "first third of the take)")
+    retarget.add_argument("--transcript", "-t", type=_path, default=None,
+                          help="the take's transcript (.lab, .TextGrid, .json; starting with "
+                          "the capture): the neutral face is searched in its leading silence")
+    retarget.add_argument("--up", choices=("auto", "+x", "-x", "+y", "-y", "+z", "-z"),
+                          default="auto", help="the lab axis pointing up (auto: the one "
+                          "nearest to the face's eyes-over-mouth direction)")
+    retarget.add_argument("--units", choices=("mm", "cm", "m"), default=None,
+                          help="length unit of a CSV/TSV without a '# units:' line; None: mm "
+                          "(C3D and TRC files state theirs)")
+    retarget.add_argument("--capture-fps", type=_bounded(float, 1.0, 10000.0, "a number"),
+                          default=None, metavar="HZ",
+                          help="frame rate of a CSV/TSV that has frame numbers but no time "
+                          "stamps and no '# fps:' line")
+    retarget.add_argument("--lowpass", type=_bounded(float, 0.5, 1000.0, "a number"),
+                          default=None, metavar="HZ",
+                          help="zero-phase low-pass of the trajectories at HZ; None: none")
+    retarget.add_argument("--max-gap", type=_bounded(float, 0.0, 10.0, "a number"), default=0.1,
+                          metavar="S", help="longest gap filled by interpolation, seconds")
+    retarget.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
+    retarget.set_defaults(func=_cmd_retarget)
+
+
+def _cmd_retarget(args) -> int:
+    from .capture.retargeting import capture_name, retarget_file
+
+    stem = capture_name(args.markers)
+    target = output_base(args.output, args.markers.with_name(stem + ".c3d"))
+    target = target.with_name(target.name + ".fap")
+    result = retarget_file(args.markers, args.markerset, units=args.units,
+                           capture_fps=args.capture_fps, transcript=args.transcript,
+                           neutral_frame=args.neutral_frame, up=args.up,
+                           lowpass_hz=args.lowpass, max_gap_s=args.max_gap, name=stem)
+    if args.fps is not None:
+        result = result.resampled(args.fps)
+    if result.fps != GRETA_FPS:
+        warnings.warn(f"{target.name} is at {result.fps:g} fps: Greta plays every file at "
+                      f"{GRETA_FPS:g} fps whatever its header says (give --fps 25 for Greta)",
+                      UserWarning, stacklevel=2)
+    result.write(target)
+    if not args.quiet:
+        print(f"wrote {target}\n  " + result.summary().replace("\n", "\n  "))
+    return 0
+
+
 def _same_file(a: Path, b: Path) -> bool:
     try:
         return a.exists() and b.exists() and a.samefile(b)
@@ -475,11 +558,21 @@ def _cmd_render(args) -> int:
     from .pipeline import render
 
     for path, what in ((args.audio, "audio"), (args.transcript, "transcript")):
+        if path is None:
+            continue
         if not path.exists():
             raise InputError(f"{what} file not found", path)
         if path.is_dir():
             raise InputError(f"{what} is a directory, not a file", path)
     base = output_base(args.output, args.audio)
+    if args.save_transcript is not None:
+        from .cli_transcribe import check_transcript_output
+
+        if args.transcript is not None:
+            raise InputError("--save-transcript keeps an automatic transcript; with "
+                             "--transcript there is none", args.save_transcript)
+        check_transcript_output(args.save_transcript, "--save-transcript",
+                                created_folder=base.parent)
     if args.model is not None and not args.model.is_dir():
         raise InputError("model directory not found", args.model)
     from .export.outputs import DEFAULT_RENDER_FORMATS, output_paths
@@ -489,7 +582,8 @@ def _cmd_render(args) -> int:
         formats += ("mp4",)
     targets = output_paths(base, formats)
     for target in targets.values():
-        if _same_file(target, args.transcript) or _same_file(target, args.audio) and \
+        if args.transcript is not None and _same_file(target, args.transcript) or \
+                _same_file(target, args.audio) and \
                 target.suffix != ".wav":
             raise InputError("output would overwrite an input; choose another -o", target)
     keep_wav = "wav" in targets and _same_file(targets["wav"], args.audio)
@@ -509,8 +603,17 @@ def _cmd_render(args) -> int:
         warnings.warn(f"--fps {args.fps:g}: Greta plays every file at {GRETA_FPS:g} fps "
                       "whatever its header says (other players read the header)", UserWarning,
                       stacklevel=2)
+    audio, transcript = args.audio, args.transcript
+    if transcript is None:
+        from .frontend import audio_samples
+        from .transcriber import transcribe
+
+        samples, rate, _ = audio_samples(args.audio)  # read once, for both steps
+        audio = (samples, rate)
+        transcript = transcribe(audio)
+        transcript = replace(transcript, source=f"{transcript.source} of {args.audio}")
     animation = render(
-        args.audio, args.transcript, model=args.model, seed=args.seed,
+        audio, transcript, model=args.model, seed=args.seed,
         intensity=args.intensity, velocity=args.velocity, fps=args.fps, tier=_tier(args.tier),
         unknown_labels=args.unknown_labels, body=args.body,
     )
@@ -518,6 +621,8 @@ def _cmd_render(args) -> int:
 
     # the input already is Greta's 16 kHz copy: leave it untouched (the video still has sound)
     written = save_outputs(animation, base, [f for f in formats if not (keep_wav and f == "wav")])
+    if args.transcript is None:
+        _report_automatic(args, transcript)
     if not args.quiet:
         print(f"wrote {', '.join(str(p) for p in written)}"
               + (f" (kept {targets['wav']} as the audio)" if keep_wav else ""))
@@ -530,6 +635,18 @@ def _cmd_render(args) -> int:
             if not args.quiet:
                 print(info.summary())
     return 0
+
+
+def _report_automatic(args, transcript) -> None:
+    """Say on stderr that the transcript was made here (and keep it with --save-transcript)."""
+    from .cli_transcribe import transcript_summary, write_transcript
+
+    kept = ""
+    if args.save_transcript is not None:
+        write_transcript(args.save_transcript, transcript)
+        kept = f"; kept in {args.save_transcript}"
+    print(f"laughsynth: no --transcript: transcribed {args.audio} automatically "
+          f"({transcript_summary(transcript)}{kept})", file=sys.stderr)
 
 
 def _render_summary(animation) -> str:

@@ -162,23 +162,26 @@ class _Task:
     unknown_labels: str
     normalization: object
     cache: ProsodyCache | None
+    marker_motion: object = None  # a module-level function: it crosses to the workers by name
 
 
 def _analyse(task: _Task):
-    """One laugh: ("ok", name, LaughData, notes) or ("skipped", name, reason)."""
+    """One laugh: ("ok", name, LaughData, notes, the files read) or ("skipped", name,
+    reason)."""
     import warnings
 
     from .io.corpus import load_laugh
 
     try:
         recording, notes = load_laugh(task.name, list(task.files), tier=task.tier,
-                                      unknown_labels=task.unknown_labels)
+                                      unknown_labels=task.unknown_labels,
+                                      marker_motion=task.marker_motion)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # clipping and transcript fitting: said at render
             data = laugh_data(recording, task.fps, _measure(task, recording))
     except InputError as exc:
         return ("skipped", task.name, str(exc))
-    return ("ok", task.name, data, notes)
+    return ("ok", task.name, data, notes, tuple(recording.files))
 
 
 def _measure(task: _Task, recording):
@@ -216,7 +219,7 @@ def _pin_worker() -> None:
 
 def analyse_corpus(corpus_dir, *, fps: float, tier=None, unknown_labels: str = "error",
                    normalization=None, workers: int | None = None, cache_dir=None,
-                   progress: bool = True):
+                   progress: bool = True, marker_motion=None):
     """Every laugh of a corpus read and analysed, in name order.
 
     Parameters
@@ -232,11 +235,14 @@ def analyse_corpus(corpus_dir, *, fps: float, tier=None, unknown_labels: str = "
         A :class:`ProsodyCache` folder; None: no cache.
     progress : bool
         A progress bar (tqdm) on standard error.
+    marker_motion : callable, optional
+        Retargets a laugh's marker capture (see :func:`laughsynth.io.corpus.load_corpus`); a
+        module-level function, so that the worker processes can import it.
 
     Returns
     -------
     root : Path
-    analysed : list of (name, LaughData, files)
+    analysed : list of (name, LaughData, the files it was read from)
     skipped : list of (name, reason)
     notes : list of str
 
@@ -251,13 +257,13 @@ def analyse_corpus(corpus_dir, *, fps: float, tier=None, unknown_labels: str = "
                             "workers", low=1, high=1024)
     cache = None if cache_dir is None else ProsodyCache(check_path(cache_dir, "cache folder"))
     root, laughs = corpus_files(corpus_dir)
-    tasks = [_Task(name, tuple(files), fps, tier, unknown_labels, normalization, cache)
-             for name, files in laughs]
+    tasks = [_Task(name, tuple(files), fps, tier, unknown_labels, normalization, cache,
+                   marker_motion) for name, files in laughs]
     results = _run(tasks, min(workers, max(1, len(tasks))), progress)
     analysed, skipped, notes = [], [], []
-    for task, result in zip(tasks, results):
+    for result in results:
         if result[0] == "ok":
-            analysed.append((result[1], result[2], task.files))
+            analysed.append((result[1], result[2], result[4]))
             notes += result[3]
         else:
             skipped.append((result[1], result[2]))

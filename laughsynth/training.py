@@ -348,6 +348,7 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
         corpus without a usable laugh.
     """
     from .bundle import check_replaceable, write_bundle
+    from .capture.corpus import corpus_marker_motion
     from .features import FeatureNormalization
 
     fps = check_fps(fps)
@@ -359,7 +360,8 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
     normalization = FeatureNormalization()
     _root, analysed, skipped, corpus_notes = analyse_corpus(
         corpus_dir, fps=fps, tier=tier, unknown_labels=unknown_labels,
-        normalization=normalization, workers=workers, cache_dir=cache_dir, progress=progress)
+        normalization=normalization, workers=workers, cache_dir=cache_dir, progress=progress,
+        marker_motion=corpus_marker_motion)  # captures retargeted on the fly
     laughs = [data for _name, data, _files in analysed]
     plan = _plan_faces(laughs)
     report = TrainReport(len(laughs), skipped, _class_frames(laughs), [],
