@@ -7,9 +7,10 @@ very render and save a single ``laughsynth render`` makes (so the files are byte
 single runs with the same seed), and returns one :class:`BatchRow` per laugh, which
 :func:`write_summary` writes as ``summary.csv``.
 
-A task never fails the batch: a bad file (unreadable audio, a transcript that does not fit, a
-missing transcript) becomes a row with status ``error`` and its one-line reason, and the other
-laughs go on. A laugh whose outputs all exist already is ``skipped`` (a rerun resumes where an
+A task never fails the batch: a bad file (unreadable audio, a transcript that does not fit its
+audio) becomes a row with status ``error`` and its one-line reason, and the other laughs go on.
+A laugh without a transcript is transcribed automatically, as ``laughsynth render AUDIO`` does
+without ``-t``. A laugh whose outputs all exist already is ``skipped`` (a rerun resumes where an
 interrupted batch stopped; the outputs of one laugh are written all or nothing, so existing
 outputs are complete ones).
 """
@@ -44,7 +45,8 @@ class BatchItem:
     ----------
     audio : Path
     transcript : Path or None
-        None when none was found beside the audio (the laugh is reported as an error).
+        None when none was found beside the audio (or the CSV row gives none): the laugh is
+        transcribed automatically, as ``laughsynth render AUDIO`` without ``-t`` does.
     base : Path
         Output base name: ``OUTDIR/<audio name without its suffix>``.
     """
@@ -102,7 +104,8 @@ def collect_inputs(inputs, outdir) -> list[BatchItem]:
         matching audio files, or a ``.csv`` file whose header names the columns ``audio`` and
         ``transcript`` (paths relative to the CSV's folder). For a directory or a glob, each
         audio file's transcript is the file beside it with the same name and a transcript
-        suffix (:data:`TRANSCRIPT_SUFFIXES`).
+        suffix (:data:`TRANSCRIPT_SUFFIXES`), if there is one (without, the laugh is transcribed
+        automatically).
     outdir : path-like
         The output directory.
 
@@ -201,11 +204,9 @@ def render_item(item: BatchItem, options: BatchOptions) -> BatchRow:
         recover(targets)  # a save killed midway is rolled back or completed first
         if all(t.is_file() for t in targets):
             return BatchRow(name, "skipped")
-        if item.transcript is None:
-            raise InputError("no transcript beside it (" + ", ".join(
-                item.audio.stem + s for s in TRANSCRIPT_SUFFIXES) + ")", item.audio)
         for target in targets:
-            if _same_file(target, item.audio) or _same_file(target, item.transcript):
+            if _same_file(target, item.audio) or (item.transcript is not None
+                                                  and _same_file(target, item.transcript)):
                 raise InputError("an output would overwrite an input; choose another OUTDIR",
                                  target)
         frames = _render_and_save(item, options)
@@ -286,9 +287,12 @@ def run_batch(items, options: BatchOptions, *, workers: int | None = None,
         if scheduler is None:
             import os
 
+            # no dashboard; the scheduler's HTTP server (health checks) on a free port, not
+            # 8787, which a second batch on the machine would find taken
             cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1,
                                    threads_per_worker=1, processes=processes,
-                                   dashboard_address=None)
+                                   dashboard_address=None,
+                                   scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
             client = Client(cluster)
         else:
             client = _connect(scheduler)

@@ -1,5 +1,5 @@
-"""A folder of laughs for the batch tests: two good ones, a broken audio file, one without a
-transcript, and a transcript that does not fit its audio."""
+"""A folder of laughs for the batch tests: two good ones, one without a transcript (transcribed
+automatically), a broken audio file, and a transcript that does not fit its audio."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import pytest
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "corpora" / "example"
 GOOD = ("first", "second")
-BROKEN = {"broken": "cannot read audio", "lonely": "no transcript beside it",
-          "misfit": "transcript"}
+UNTRANSCRIBED = "lonely"
+BROKEN = {"broken": "cannot read audio", "misfit": "transcript"}
 
 
 @pytest.fixture

@@ -20,7 +20,7 @@ from laughsynth.batch import (  # noqa: E402
 from laughsynth.cli import main  # noqa: E402
 from laughsynth.errors import InputError  # noqa: E402
 
-from .conftest import BROKEN, EXAMPLE, GOOD  # noqa: E402
+from .conftest import BROKEN, EXAMPLE, GOOD, UNTRANSCRIBED  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -46,7 +46,7 @@ def test_a_batch_reports_bad_files_resumes_and_matches_single_renders(laugh_fold
                                                                       capsys):
     out = tmp_path / "out"
     rows = _batch(laugh_folder, out, seed=7)
-    assert set(rows) == {f"{n}.wav" for n in (*GOOD, *BROKEN)}  # notes.md is not audio
+    assert set(rows) == {f"{n}.wav" for n in (*GOOD, UNTRANSCRIBED, *BROKEN)}  # no notes.md
     for name in GOOD:
         row = rows[f"{name}.wav"]
         assert row["status"] == "ok" and row["error"] == ""
@@ -66,18 +66,25 @@ def test_a_batch_reports_bad_files_resumes_and_matches_single_renders(laugh_fold
                  "--quiet"]) == 0
     for suffix in (".fap", ".bap", ".wav"):
         assert (out / f"first{suffix}").read_bytes() == (single / f"first{suffix}").read_bytes()
+    # a laugh without a transcript: transcribed automatically, as a render without -t does
+    assert rows[f"{UNTRANSCRIBED}.wav"]["status"] == "ok"
+    assert main(["render", str(laugh_folder / f"{UNTRANSCRIBED}.wav"), "-o",
+                 str(single / UNTRANSCRIBED), "--seed", "7", "--quiet"]) == 0
+    for suffix in (".fap", ".bap", ".wav"):
+        assert (out / f"{UNTRANSCRIBED}{suffix}").read_bytes() == \
+            (single / f"{UNTRANSCRIBED}{suffix}").read_bytes()
     # the same laugh under another name: the same frames, the name in the header aside
     first, second = ((out / f"{n}.fap").read_text().split("\n", 1) for n in GOOD)
     assert first[0].replace("first", "second") == second[0] and first[1] == second[1]
     # a rerun skips what is done (frames kept from the first summary) and retries the rest
     stamps = {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.name != "summary.csv"}
-    shutil.copy(EXAMPLE / "laugh.lab", laugh_folder / "lonely.lab")  # one fixed meanwhile
+    shutil.copy(EXAMPLE / "laugh.wav", laugh_folder / "broken.wav")  # one fixed meanwhile
     again = _batch(laugh_folder, out, seed=7)
     for name in GOOD:
         assert again[f"{name}.wav"]["status"] == "skipped"
         assert again[f"{name}.wav"]["frames"] == "117"
-    assert again["lonely.wav"]["status"] == "ok"
-    assert again["broken.wav"]["status"] == "error"
+    assert again["broken.wav"]["status"] == "ok"
+    assert again["misfit.wav"]["status"] == "error"
     assert all(out.joinpath(n).stat().st_mtime_ns == t for n, t in stamps.items())
 
 
@@ -113,7 +120,7 @@ def _write(path, text):
 @pytest.mark.slow
 def test_the_command_exits_1_when_a_laugh_failed_and_prints_each_failure(laugh_folder, tmp_path,
                                                                          capsys):
-    for name in ("broken", "lonely", "misfit"):
+    for name in ("broken", UNTRANSCRIBED, "misfit"):
         for path in laugh_folder.glob(f"{name}.*"):
             path.unlink()
     assert main(["render-batch", str(laugh_folder), "-o", str(tmp_path / "o"), "--workers",

@@ -18,7 +18,7 @@ pytest.importorskip("distributed")
 
 from laughsynth.cli import main  # noqa: E402
 
-from .conftest import BROKEN, GOOD  # noqa: E402
+from .conftest import BROKEN, GOOD, UNTRANSCRIBED  # noqa: E402
 
 
 def _free_port() -> int:
@@ -67,7 +67,7 @@ def test_a_batch_on_a_scheduler_started_on_localhost(laugh_folder, tmp_path, cap
         assert status == 1  # the broken laughs failed; the others rendered
         with open(out / "summary.csv", newline="") as handle:
             rows = {Path(r["file"]).name: r["status"] for r in csv.DictReader(handle)}
-        assert rows == {**{f"{n}.wav": "ok" for n in GOOD},
+        assert rows == {**{f"{n}.wav": "ok" for n in (*GOOD, UNTRANSCRIBED)},
                         **{f"{n}.wav": "error" for n in BROKEN}}
         single = tmp_path / "single"
         assert main(["render", str(laugh_folder / "second.wav"), "-t",
