@@ -16,8 +16,15 @@ import numpy as np
 
 from .errors import InputError
 from .features import FeatureNormalization, contextual_features
-from .io.audio import GRETA_SAMPLE_RATE, clip_to_full_scale, load_audio, resample
-from .prosody import Prosody, extract_prosody
+from .io.audio import (
+    GRETA_SAMPLE_RATE,
+    clip_to_full_scale,
+    load_audio,
+    load_audio_resampled,
+    remember_wav,
+    resample,
+)
+from .prosody import DEFAULT_ANALYSIS_STEP_S, AnalysisSound, Prosody
 from .timeline import n_frames_for
 from .transcript import Transcript
 from .validation import check_fps, check_sample_rate
@@ -141,21 +148,67 @@ def analyze_laugh(audio, transcript, *, fps: float = 25.0,
     Laugh
     """
     fps = check_fps(fps, low=1.0, high=1000.0)
-    samples, rate, _source = audio_samples(audio)
-    script = transcript_for(transcript, tier=tier, unknown_labels=unknown_labels,
-                            extra_labels=extra_labels)
-    duration = samples.size / rate
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        script = script.fit_to_duration(duration)
-    for w in caught:  # re-issued so that they point at the caller
-        warnings.warn(str(w.message), UserWarning, stacklevel=2)
-    samples = resample(samples, rate, GRETA_SAMPLE_RATE)
+    greta_wav = None
+    if isinstance(audio, (str, Path)):
+        # resampled while it is read: the file's own rate is never held whole
+        read = load_audio_resampled(audio, GRETA_SAMPLE_RATE)
+        samples, rate, greta_wav = read.samples, GRETA_SAMPLE_RATE, read.greta_wav
+        duration = read.n_file_samples / read.file_rate
+        del read
+    else:
+        samples, rate, _source = audio_samples(audio)
+        duration = samples.size / rate
+    script = _fitted(transcript_for(transcript, tier=tier, unknown_labels=unknown_labels,
+                                    extra_labels=extra_labels), duration)
+    samples = resample(samples, rate, GRETA_SAMPLE_RATE)  # the samples themselves at 16 kHz
     n_frames = n_frames_for(duration, fps)
-    prosody = extract_prosody(samples, GRETA_SAMPLE_RATE, fps=fps, n_frames=n_frames)
+    step = min(DEFAULT_ANALYSIS_STEP_S, 0.5 / fps)  # what extract_prosody takes by default
+    sound = AnalysisSound(samples, GRETA_SAMPLE_RATE, time_step_s=step)
+    # Praat's copy becomes the laugh's samples (float64): ours goes before the analysis runs
+    del samples
+    samples = sound.samples
+    if greta_wav is not None:
+        remember_wav(samples, greta_wav)
+    prosody = sound.prosody(fps, n_frames)
     return Laugh(
         samples=samples, sample_rate=GRETA_SAMPLE_RATE, duration_s=duration,
         transcript=script, prosody=prosody,
         features=contextual_features(prosody, normalization),
         frame_classes=script.frame_classes(fps, n_frames), fps=fps,
+    )
+
+
+def _fitted(script: Transcript, duration_s: float) -> Transcript:
+    """``script`` fitted to the audio's duration, its warnings pointing at the caller's caller."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        script = script.fit_to_duration(duration_s)
+    for w in caught:  # re-issued so that they point at the caller
+        warnings.warn(str(w.message), UserWarning, stacklevel=3)
+    return script
+
+
+def laugh_from_prosody(prosody: Prosody, duration_s: float, transcript, *,
+                       normalization: FeatureNormalization | None = None, tier=None,
+                       unknown_labels: str = "error",
+                       extra_labels: dict | None = None) -> Laugh:
+    """The :class:`Laugh` :func:`analyze_laugh` gives, from its prosody measured before (a
+    training cache), without the audio: its ``samples`` are empty.
+
+    Parameters
+    ----------
+    prosody : Prosody
+        As :func:`analyze_laugh` measured it (its ``fps`` and frame count are the laugh's).
+    duration_s : float
+        The audio's duration, seconds.
+    transcript, normalization, tier, unknown_labels, extra_labels
+        As for :func:`analyze_laugh`.
+    """
+    script = _fitted(transcript_for(transcript, tier=tier, unknown_labels=unknown_labels,
+                                    extra_labels=extra_labels), float(duration_s))
+    return Laugh(
+        samples=np.zeros(0), sample_rate=GRETA_SAMPLE_RATE, duration_s=float(duration_s),
+        transcript=script, prosody=prosody,
+        features=contextual_features(prosody, normalization),
+        frame_classes=script.frame_classes(prosody.fps, prosody.n_frames), fps=prosody.fps,
     )
