@@ -26,7 +26,8 @@ Cases (all made from the example laugh, ``corpora/example``, tiled):
 
 Last, the wall time of a ``laughsynth render`` process on the example laugh against a bare
 ``python -c "import numpy, soundfile, parselmouth"`` process, interleaved, fastest of
-``--repeat-cli``.
+``--repeat-cli``; laughsynth's bytecode is compiled first, as ``pip install`` compiles it (an
+editable checkout run under ``PYTHONDONTWRITEBYTECODE`` would otherwise parse every module anew).
 """
 
 from __future__ import annotations
@@ -171,6 +172,13 @@ def cli_ratio(repeat: int, out: Path) -> dict:
     cli = [sys.executable, "-m", "laughsynth.cli", "render", str(EXAMPLE / "laugh.wav"),
            "--transcript", str(EXAMPLE / "laugh.lab"), "-o", str(out / "cli"), "--quiet"]
     bare = [sys.executable, "-c", "import numpy, soundfile, parselmouth"]
+    # An installed package has its bytecode compiled by pip, as numpy's is; an editable checkout
+    # under PYTHONDONTWRITEBYTECODE would recompile every module on every run (~0.14 s here).
+    import compileall
+
+    import laughsynth
+
+    compileall.compile_dir(Path(laughsynth.__file__).parent, quiet=1)
     subprocess.run(cli, check=True)  # warm the file cache
     return interleaved({"cli": lambda: subprocess.run(cli, check=True),
                         "bare": lambda: subprocess.run(bare, check=True)}, repeat)
