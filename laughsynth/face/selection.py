@@ -109,24 +109,51 @@ def selection_cost(
 
 
 # -- selection ------------------------------------------------------------------------------------
+#: Targets whose K x K distance matrices the DP computes in one batched matrix product: large
+#: enough that the per-call overhead of numpy no longer dominates (K = 100, d = 19: one product
+#: per target cost more in overhead than in arithmetic), small enough to stay in cache
+#: (128 x 100 x 100 float32 = 5 MB).
+_DP_BLOCK = 128
+
+
 def _candidate_lists(db, classes, durations, max_candidates, rng):
-    """Per phoneme: (candidate indices, their duration costs), the K cheapest by duration."""
-    lists = []
-    for key, duration in zip(classes, durations):
-        cands = db.candidates(int(key))
-        cands = cands[rng.permutation(cands.shape[0])]  # seeded tie-breaking order
-        costs = duration_cost(db, cands, duration)
-        order = np.argsort(costs, kind="stable")
-        if max_candidates is not None:
-            order = order[:max_candidates]
-        lists.append((cands[order], costs[order]))
-    return lists
+    """Per phoneme, the K cheapest candidates by duration cost, as padded arrays.
+
+    Returns ``(candidates, costs, counts)``: ``candidates[t, :counts[t]]`` are phoneme t's
+    candidate indices, cheapest first, ``costs`` their duration costs (s); the padding after
+    ``counts[t]`` repeats a valid index with cost ``inf``. Each phoneme's pool is shuffled by its
+    own seeded permutation, drawn in phoneme order, and a stable sort keeps that order among equal
+    costs; phonemes of one class are then sorted together (one row-wise stable sort is the same
+    as one sort per row).
+    """
+    pools = {int(key): db.candidates(int(key)) for key in np.unique(classes)}
+    # drawn in phoneme order, so every phoneme gets the permutation the seeded stream gives it
+    permutations = [rng.permutation(pools[int(key)].shape[0]) for key in classes]
+    width = max(pool.shape[0] for pool in pools.values())
+    if max_candidates is not None:
+        width = min(width, max_candidates)
+    n_targets = len(classes)
+    candidates = np.zeros((n_targets, width), dtype=np.int64)
+    costs = np.full((n_targets, width), np.inf)
+    counts = np.empty(n_targets, dtype=np.int64)
+    for key, pool in pools.items():
+        rows = np.flatnonzero(classes == key)
+        shuffled = pool[np.stack([permutations[row] for row in rows])]
+        pool_costs = np.abs(db.durations_s[shuffled] - durations[rows, None])
+        order = np.argsort(pool_costs, axis=1, kind="stable")[:, :width]
+        kept = order.shape[1]
+        candidates[rows, :kept] = np.take_along_axis(shuffled, order, axis=1)
+        candidates[rows, kept:] = pool[0]
+        costs[rows, :kept] = np.take_along_axis(pool_costs, order, axis=1)
+        counts[rows] = kept
+    return candidates, costs, counts
 
 
-def _greedy_path(db, lists, w_dur: float, w_cont: float) -> np.ndarray:
+def _greedy_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:
     """The paper's search: per phoneme, the cheapest candidate given the previous choice."""
-    chosen = np.empty(len(lists), dtype=np.int64)
-    for t, (cands, dur_costs) in enumerate(lists):
+    chosen = np.empty(candidates.shape[0], dtype=np.int64)
+    for t in range(candidates.shape[0]):
+        cands, dur_costs = candidates[t, :counts[t]], costs[t, :counts[t]]
         total = w_dur * dur_costs
         if t > 0 and w_cont > 0:
             total = total + w_cont * continuity_cost(db, chosen[t - 1], cands)[0]
@@ -134,36 +161,54 @@ def _greedy_path(db, lists, w_dur: float, w_cont: float) -> np.ndarray:
     return chosen
 
 
-def _viterbi_path(db, lists, w_dur: float, w_cont: float) -> np.ndarray:
+def _block_distances(ends32, starts32, end_sq, start_sq, previous, following) -> np.ndarray:
+    """Scaled distances from the ends of ``previous`` to the starts of ``following`` for a
+    block of B joins (index arrays of shape (B, K)), float32, shape (B, K_following, K_previous)
+    (transposed, so that the DP's minimum over the previous candidate runs along the last,
+    contiguous axis)."""
+    squared = end_sq[previous][:, :, None] + start_sq[following][:, None, :]
+    squared -= 2.0 * np.matmul(ends32[previous], starts32[following].transpose(0, 2, 1))
+    distance = np.sqrt(np.maximum(squared, 0.0, out=squared), out=squared)
+    return np.ascontiguousarray(distance.transpose(0, 2, 1))
+
+
+def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:
     """The global minimum of the total cost over the candidate lists (dynamic programming)."""
-    n_targets = len(lists)
+    n_targets, width = candidates.shape
+    padding = np.arange(width)[None, :] >= counts[:, None]
+    # padded states cost inf whatever the weight (0 * inf would be nan)
+    node = np.where(padding, np.inf, w_dur * np.where(padding, 0.0, costs))
     # best[j] = cheapest total cost of any path ending in candidate j of phoneme t.
     # Distances in float32 (pose distances of order 1-10, summed in float64): the K x K
     # distance matrices are most of the work, and float32 makes them 1.6x cheaper.
-    best = w_dur * lists[0][1]
-    back: list[np.ndarray] = []
+    best = node[0]
+    back = np.zeros((n_targets, width), dtype=np.int64)
     ends32 = db.end_frames.astype(np.float32)
     starts32 = db.start_frames.astype(np.float32)
     end_sq = np.einsum("ij,ij->i", ends32, ends32)
     start_sq = np.einsum("ij,ij->i", starts32, starts32)
-    for t in range(1, n_targets):
-        prev_cands = lists[t - 1][0]
-        cands, dur_costs = lists[t]
+    columns = np.arange(width)
+    through = np.empty((width, width))
+    for first in range(1, n_targets, _DP_BLOCK):
+        stop = min(first + _DP_BLOCK, n_targets)
         if w_cont > 0:
-            squared = end_sq[prev_cands][:, None] + start_sq[cands][None, :]
-            squared -= 2.0 * ends32[prev_cands] @ starts32[cands].T
-            distance = np.sqrt(np.maximum(squared, 0.0, out=squared), out=squared)
-            through = best[:, None] + w_cont * distance
-        else:
-            through = np.broadcast_to(best[:, None], (best.shape[0], cands.shape[0]))
-        arg = np.argmin(through, axis=0)
-        best = through[arg, np.arange(cands.shape[0])] + w_dur * dur_costs
-        back.append(arg)
+            steps = w_cont * _block_distances(ends32, starts32, end_sq, start_sq,
+                                              candidates[first - 1:stop - 1],
+                                              candidates[first:stop])
+        for t in range(first, stop):
+            if w_cont > 0:
+                np.add(best[None, :], steps[t - first], out=through)
+                arg = np.argmin(through, axis=1)
+                best = through[columns, arg] + node[t]
+            else:  # every candidate follows the cheapest previous one
+                arg = np.full(width, int(np.argmin(best)))
+                best = best[arg] + node[t]
+            back[t] = arg
     path = np.empty(n_targets, dtype=np.int64)
     path[-1] = int(np.argmin(best))
     for t in range(n_targets - 1, 0, -1):
-        path[t - 1] = back[t - 1][path[t]]
-    return np.array([lists[t][0][path[t]] for t in range(n_targets)], dtype=np.int64)
+        path[t - 1] = back[t, path[t]]
+    return candidates[np.arange(n_targets), path]
 
 
 def select_units(
@@ -214,8 +259,8 @@ def select_units(
     rng = np.random.default_rng(seed)
     lists = _candidate_lists(db, classes, durations, max_candidates, rng)
     if method == "greedy":
-        return _greedy_path(db, lists, w_dur, w_cont)
-    return _viterbi_path(db, lists, w_dur, w_cont)
+        return _greedy_path(db, *lists, w_dur, w_cont)
+    return _viterbi_path(db, *lists, w_dur, w_cont)
 
 
 def random_same_class_units(db: SegmentDatabase, target_classes, rng=None) -> np.ndarray:
