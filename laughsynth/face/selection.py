@@ -161,15 +161,55 @@ def _greedy_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> 
     return chosen
 
 
-def _block_distances(ends32, starts32, end_sq, start_sq, previous, following) -> np.ndarray:
-    """Scaled distances from the ends of ``previous`` to the starts of ``following`` for a
-    block of B joins (index arrays of shape (B, K)), float32, shape (B, K_following, K_previous)
-    (transposed, so that the DP's minimum over the previous candidate runs along the last,
-    contiguous axis)."""
-    squared = end_sq[previous][:, :, None] + start_sq[following][:, None, :]
-    squared -= 2.0 * np.matmul(ends32[previous], starts32[following].transpose(0, 2, 1))
-    distance = np.sqrt(np.maximum(squared, 0.0, out=squared), out=squared)
-    return np.ascontiguousarray(distance.transpose(0, 2, 1))
+def _distances(ends32, starts32, end_sq, start_sq, previous, following) -> np.ndarray:
+    """Scaled distances from the ends of segments ``previous`` (P,) to the starts of segments
+    ``following`` (F,), float32, shape (P, F): ``|e|^2 + |s|^2 - 2 e.s``, one matrix product
+    instead of a (P, F, d) temporary."""
+    squared = end_sq[previous][..., :, None] + start_sq[following][..., None, :]
+    squared -= 2.0 * np.matmul(ends32[previous], np.swapaxes(starts32[following], -1, -2))
+    return np.sqrt(np.maximum(squared, 0.0, out=squared), out=squared)
+
+
+class _StepCosts:
+    """``w_cont`` times the scaled distances of the DP's joins, a block of targets at a time,
+    shape (B, K_following, K_previous): transposed, so that the DP's minimum over the previous
+    candidate runs along the last, contiguous axis.
+
+    When the candidates in use are few enough, the distances between all of them are computed
+    once and each block is gathered from that table (3600 targets x 100 x 100 candidates share
+    fewer than 1500 segments in the shipped model: the table is 100 times smaller than the
+    blocks); otherwise each block is one batched matrix product. Both compute every distance
+    with the same float32 operations from the same operands.
+    """
+
+    #: Largest table of distances (segments in use) kept: 4096^2 float32 = 64 MiB.
+    MAX_TABLE = 4096
+
+    def __init__(self, db, candidates, w_cont: float):
+        self.w_cont = w_cont
+        self.ends32 = db.end_frames.astype(np.float32)
+        self.starts32 = db.start_frames.astype(np.float32)
+        self.end_sq = np.einsum("ij,ij->i", self.ends32, self.ends32)
+        self.start_sq = np.einsum("ij,ij->i", self.starts32, self.starts32)
+        self.candidates = candidates
+        used, positions = np.unique(candidates, return_inverse=True)
+        self.table = None
+        if used.size <= self.MAX_TABLE and used.size ** 2 <= candidates.size * candidates.shape[1]:
+            # table[f, p] = cost of the join from segment used[p] to segment used[f]
+            distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
+                                  used, used)
+            self.table = np.ascontiguousarray((w_cont * distance).T).reshape(-1)
+            self.positions = positions.reshape(candidates.shape)
+            self.rows = self.positions * used.size
+
+    def block(self, first: int, stop: int) -> np.ndarray:
+        """Join costs into targets ``first`` .. ``stop - 1`` from their predecessors."""
+        if self.table is not None:
+            index = self.rows[first:stop, :, None] + self.positions[first - 1:stop - 1, None, :]
+            return np.take(self.table, index)
+        distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
+                              self.candidates[first - 1:stop - 1], self.candidates[first:stop])
+        return np.ascontiguousarray((self.w_cont * distance).transpose(0, 2, 1))
 
 
 def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:
@@ -183,26 +223,22 @@ def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) ->
     # distance matrices are most of the work, and float32 makes them 1.6x cheaper.
     best = node[0]
     back = np.zeros((n_targets, width), dtype=np.int64)
-    ends32 = db.end_frames.astype(np.float32)
-    starts32 = db.start_frames.astype(np.float32)
-    end_sq = np.einsum("ij,ij->i", ends32, ends32)
-    start_sq = np.einsum("ij,ij->i", starts32, starts32)
+    step_costs = _StepCosts(db, candidates, w_cont) if w_cont > 0 and n_targets > 1 else None
     columns = np.arange(width)
     through = np.empty((width, width))
     for first in range(1, n_targets, _DP_BLOCK):
         stop = min(first + _DP_BLOCK, n_targets)
-        if w_cont > 0:
-            steps = w_cont * _block_distances(ends32, starts32, end_sq, start_sq,
-                                              candidates[first - 1:stop - 1],
-                                              candidates[first:stop])
+        if step_costs is not None:
+            steps = step_costs.block(first, stop)
         for t in range(first, stop):
-            if w_cont > 0:
-                np.add(best[None, :], steps[t - first], out=through)
-                arg = np.argmin(through, axis=1)
-                best = through[columns, arg] + node[t]
+            if step_costs is not None:
+                np.add(best, steps[t - first], out=through)
+                arg = through.argmin(axis=1)
+                best = through[columns, arg]
             else:  # every candidate follows the cheapest previous one
-                arg = np.full(width, int(np.argmin(best)))
-                best = best[arg] + node[t]
+                arg = np.full(width, best.argmin())
+                best = best[arg]
+            best += node[t]
             back[t] = arg
     path = np.empty(n_targets, dtype=np.int64)
     path[-1] = int(np.argmin(best))
