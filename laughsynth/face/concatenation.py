@@ -57,63 +57,107 @@ def _raised_cosine(n_ramp: int) -> np.ndarray:
     return 0.5 * (1.0 + np.cos(np.pi * np.arange(n_ramp + 1) / n_ramp))
 
 
-def _frame_pieces(bounds: np.ndarray, n_frames: int, fps: float) -> list[tuple[int, int, int]]:
-    """The frames each target phoneme owns: ``(phoneme index, first frame, stop frame)``.
+def _frame_pieces(bounds: np.ndarray, n_frames: int, fps: float):
+    """The frames each target phoneme owns: arrays ``(phonemes, firsts, stops)``.
 
     Frame k at t = k / fps belongs to phoneme i when ``bounds[i-1] <= t < bounds[i]``; a phoneme
-    shorter than a frame interval may own no frame and is left out.
+    shorter than a frame interval may own no frame and is left out. The pieces tile the frames
+    ``0 .. stops[-1] - 1`` in order.
     """
     owner = np.searchsorted(bounds, np.arange(n_frames) / fps + _BOUNDARY_SLACK_S, side="right")
     phonemes = np.arange(bounds.size)
     firsts = np.searchsorted(owner, phonemes, side="left")
     stops = np.searchsorted(owner, phonemes, side="right")
-    return [(int(i), int(a), int(b)) for i, a, b in zip(phonemes, firsts, stops) if b > a]
+    owns = stops > firsts
+    return phonemes[owns], firsts[owns], stops[owns]
 
 
-def _join_corrections(out: np.ndarray, pieces) -> tuple[np.ndarray, np.ndarray]:
+def _piece_frames(firsts: np.ndarray, stops: np.ndarray):
+    """For every frame of every piece: its piece, its offset from the piece's first frame and
+    its output frame index."""
+    lengths = stops - firsts
+    piece = np.repeat(np.arange(lengths.size), lengths)
+    offset = np.arange(piece.size) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+    return piece, offset, firsts[piece] + offset
+
+
+def _time_scale_pieces(db: SegmentDatabase, segments, firsts, stops, out: np.ndarray) -> None:
+    """``out[first:stop] = time_scale(db.segment(s), stop - first)`` for every piece, in one
+    pass with the same arithmetic as :func:`time_scale` (the positions of ``np.linspace``)."""
+    piece, offset, frame = _piece_frames(firsts, stops)
+    n_target = (stops - firsts)[piece]
+    start = db.offsets[segments]
+    n_source = (db.offsets[segments + 1] - start)[piece]
+    last = np.maximum(n_source - 1, 0).astype(float)
+    # np.linspace(0, last, n) is k * (last / (n - 1)) with its last position set to ``last``
+    positions = offset * (last / np.maximum(n_target - 1, 1))
+    positions[offset == n_target - 1] = last[offset == n_target - 1]
+    single_target = n_target == 1
+    positions[single_target] = last[single_target] / 2.0
+    single_source = n_source == 1
+    lower = np.minimum(np.floor(positions).astype(np.int64), n_source - 2)
+    lower[single_source] = 0
+    frac = (positions - lower)[:, None]
+    below = start[piece] + lower
+    above = np.minimum(below + 1, db.frames.shape[0] - 1)
+    values = (1.0 - frac) * db.frames[below] + frac * db.frames[above]
+    values[single_source] = db.frames[below[single_source]]  # a one-frame segment is held
+    out[frame] = values
+
+
+def _join_corrections(out: np.ndarray, firsts, stops) -> tuple[np.ndarray, np.ndarray]:
     """Offsets to add at the start (``alpha``) and at the end (``beta``) of every piece.
 
     At the join of pieces A and B (values ``a`` then ``b``, mean ``m``), the local velocity ``s``
     (the mean of A's last step and B's first step, where they exist) is kept: A's last frame is
     moved to ``m - s / 2`` and B's first to ``m + s / 2``. Computed from the uncorrected values.
     """
-    n_pieces, n_params = len(pieces), out.shape[1]
-    alpha = np.zeros((n_pieces, n_params))
-    beta = np.zeros((n_pieces, n_params))
-    for j in range(n_pieces - 1):
-        (a_first, join), (_, b_stop) = pieces[j], pieces[j + 1]
-        end_a, start_b = out[join - 1], out[join]
-        steps = []
-        if join - a_first >= 2:
-            steps.append(out[join - 1] - out[join - 2])
-        if b_stop - join >= 2:
-            steps.append(out[join + 1] - out[join])
-        velocity = np.mean(steps, axis=0) if steps else np.zeros(n_params)
-        middle = 0.5 * (end_a + start_b)
-        beta[j] = middle - 0.5 * velocity - end_a
-        alpha[j + 1] = middle + 0.5 * velocity - start_b
+    alpha = np.zeros((firsts.size, out.shape[1]))
+    beta = np.zeros((firsts.size, out.shape[1]))
+    if firsts.size < 2:
+        return alpha, beta
+    join = stops[:-1]
+    end_a, start_b = out[join - 1], out[join]
+    has_a = (join - firsts[:-1] >= 2)[:, None]
+    has_b = (stops[1:] - join >= 2)[:, None]
+    step_a = out[join - 1] - out[np.maximum(join - 2, 0)]
+    step_b = out[np.minimum(join + 1, out.shape[0] - 1)] - out[join]
+    # the mean of the steps that exist (np.mean of two is their sum / 2, of one the step itself)
+    velocity = np.where(has_a & has_b, (step_a + step_b) / 2,
+                        np.where(has_a, step_a, np.where(has_b, step_b, 0.0)))
+    middle = 0.5 * (end_a + start_b)
+    beta[:-1] = middle - 0.5 * velocity - end_a
+    alpha[1:] = middle + 0.5 * velocity - start_b
     return alpha, beta
 
 
-def _apply_corrections(out: np.ndarray, pieces, alpha, beta, n_ramp: int) -> np.ndarray:
+def _apply_corrections(out: np.ndarray, firsts, stops, alpha, beta, n_ramp: int) -> np.ndarray:
     """``out`` with each piece's corrections faded out by a raised cosine over ``n_ramp`` frames.
 
     The ramp is shortened in a piece too short for it, so that the ramp from one end reaches 0
     before the other end; a one-frame piece between two joins takes the mean of both corrections.
     """
     corrected = out.copy()
-    last = len(pieces) - 1
-    for j, (first, stop) in enumerate(pieces):
-        length = stop - first
-        if length == 1:
-            parts = [c for c, on in ((alpha[j], j > 0), (beta[j], j < last)) if on]
-            if parts:
-                corrected[first] += np.mean(parts, axis=0)
-            continue
-        ramp_len = min(n_ramp, length - 1)
-        weights = _raised_cosine(ramp_len)[:ramp_len, None]
-        corrected[first: first + ramp_len] += weights * alpha[j]
-        corrected[stop - ramp_len: stop] += weights[::-1] * beta[j]
+    lengths = stops - firsts
+    last = lengths.size - 1
+    ones = np.flatnonzero(lengths == 1)
+    for j in ones:  # rare: a phoneme of one frame
+        parts = [c for c, on in ((alpha[j], j > 0), (beta[j], j < last)) if on]
+        if parts:
+            corrected[firsts[j]] += np.mean(parts, axis=0)
+    # weights[r, i]: the ramp of r frames, _raised_cosine(r)[i], as the per-piece code took it
+    weights = np.zeros((n_ramp + 1, n_ramp + 1))
+    for ramp_len in range(1, n_ramp + 1):
+        weights[ramp_len, :ramp_len] = _raised_cosine(ramp_len)[:ramp_len]
+    piece, offset, frame = _piece_frames(firsts, stops)
+    ramp = np.minimum(n_ramp, lengths - 1)[piece]
+    from_end = lengths[piece] - 1 - offset
+    # alpha before beta, as in a frame both ramps reach (a short piece)
+    for corrections, distance in ((alpha, offset), (beta, from_end)):
+        inside = (distance < ramp) & (ramp > 0)
+        rows = frame[inside]
+        corrected[rows] += weights[ramp[inside], distance[inside]][:, None] \
+            * corrections[piece[inside]]
     return corrected
 
 
@@ -176,17 +220,15 @@ def concatenate_units(
     if n_frames == 0 or chosen.size == 0:
         return out
 
-    owned = _frame_pieces(bounds, n_frames, fps)
-    for phoneme, first, stop in owned:
-        out[first:stop] = time_scale(db.segment(int(chosen[phoneme])), stop - first)
-    pieces = [(first, stop) for _, first, stop in owned]
-    covered = pieces[-1][1]
+    phonemes, firsts, stops = _frame_pieces(bounds, n_frames, fps)
+    _time_scale_pieces(db, chosen[phonemes], firsts, stops, out)
+    covered = int(stops[-1])
     if join_s == 0:  # smoothing off: plain concatenation
         out[covered:] = out[covered - 1]
         return out
-    alpha, beta = _join_corrections(out, pieces)
+    alpha, beta = _join_corrections(out, firsts, stops)
     n_ramp = max(1, int(np.floor(join_s * fps + 0.5)))
-    corrected = _apply_corrections(out, pieces, alpha, beta, n_ramp)
+    corrected = _apply_corrections(out, firsts, stops, alpha, beta, n_ramp)
     corrected[covered:] = corrected[covered - 1]
     return corrected
 

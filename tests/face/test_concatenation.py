@@ -33,6 +33,26 @@ def test_concatenation_length_and_frame_ownership():
     assert concatenate_units(db, [0], [0.5], fps=30.0, n_frames=7).shape == (7, 1)
 
 
+def test_unsmoothed_concatenation_is_each_segment_time_scaled_onto_the_frames_it_owns():
+    # the pieces are resampled all at once; each must equal time_scale of its own segment on the
+    # frames k with B_(i-1) <= k / fps < B_i, including one-frame segments and one-frame pieces
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        segments = [rng.normal(size=(int(rng.integers(1, 7)), 2)) * 50 for _ in range(6)]
+        db = make_db(segments, [A] * 6)
+        chosen = rng.integers(0, 6, 9)
+        durations = rng.uniform(0.01, 0.3, 9)
+        out = concatenate_units(db, chosen, durations, fps=25.0, join_s=0.0)
+        bounds = np.cumsum(durations)
+        times = np.arange(out.shape[0]) / 25.0
+        for i, segment in enumerate(chosen):
+            owned = np.flatnonzero((times >= (bounds[i - 1] if i else 0.0) - 1e-9)
+                                   & (times < bounds[i] - 1e-9))
+            if owned.size:
+                np.testing.assert_array_equal(out[owned], time_scale(segments[segment],
+                                                                     owned.size))
+
+
 def test_joins_have_no_jump_and_leave_the_rest_alone():
     rng = np.random.default_rng(11)
     fps, join_s = 25.0, 0.08
