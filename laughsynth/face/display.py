@@ -49,8 +49,11 @@ def hold_smile(track: Track, activity, fps: float) -> Track:
             continue
         series = values[:, column].tolist()
         held = 0.0
-        for k, value in enumerate(series):
-            held = max(value, held * decay[k])
+        for k, (value, factor) in enumerate(zip(series, decay)):
+            held *= factor
+            # max(value, held) without the call: value unless held is larger (ties keep value)
+            if not held > value:
+                held = value
             series[k] = held
         values[:, column] = series
     return Track(track.kind, track.ids, values)
