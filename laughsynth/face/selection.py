@@ -224,8 +224,9 @@ def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) ->
     best = node[0]
     back = np.zeros((n_targets, width), dtype=np.int64)
     step_costs = _StepCosts(db, candidates, w_cont) if w_cont > 0 and n_targets > 1 else None
-    columns = np.arange(width)
     through = np.empty((width, width))
+    # through[j, arg[j]] as one flat take: a 2-D fancy index costs twice as much per step
+    flat_through, row_starts = through.reshape(-1), np.arange(width) * width
     for first in range(1, n_targets, _DP_BLOCK):
         stop = min(first + _DP_BLOCK, n_targets)
         if step_costs is not None:
@@ -234,7 +235,7 @@ def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) ->
             if step_costs is not None:
                 np.add(best, steps[t - first], out=through)
                 arg = through.argmin(axis=1)
-                best = through[columns, arg]
+                best = flat_through.take(arg + row_starts)
             else:  # every candidate follows the cheapest previous one
                 arg = np.full(width, best.argmin())
                 best = best[arg]
