@@ -57,16 +57,44 @@ def monotone_cubic(x, y, xq, extrapolate: str = "linear") -> tuple[np.ndarray, n
     -------
     values, derivatives : ndarray, shape of ``xq``
     """
-    x = np.asarray(x, dtype=float)
-    y = np.asarray(y, dtype=float)
     q = np.asarray(xq, dtype=float)
-    if x.ndim != 1 or x.size < 2 or x.shape != y.shape or np.any(np.diff(x) <= 0):
-        raise ValueError("monotone_cubic needs >= 2 strictly increasing knots with one value each")
     if extrapolate != "linear":
         raise ValueError(f"unknown extrapolation {extrapolate!r}")
-    slopes = _slopes(x, y)
-    flat = q.reshape(-1)
-    i = np.clip(np.searchsorted(x, flat, side="right") - 1, 0, x.size - 2)
+    values, derivs = monotone_cubics([(x, y)], [q])
+    return values.reshape(q.shape), derivs.reshape(q.shape)
+
+
+def monotone_cubics(curves, queries) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`monotone_cubic` of many curves in one pass: ``curves`` is a sequence of knot
+    pairs ``(x, y)`` (as in :func:`monotone_cubic`), ``queries`` one array of query points per
+    curve. Returns the values and first derivatives at all the queries, concatenated in order
+    (flattened), with the arithmetic of :func:`monotone_cubic` query by query: what many short
+    curves (the pulse bouts of a long laugh) cost is one set of array operations, not one per
+    curve."""
+    knots, knot_values, knot_slopes, intervals, flats, firsts, lasts = ([] for _ in range(7))
+    base = 0
+    for (x, y), xq in zip(curves, queries):
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        if x.ndim != 1 or x.size < 2 or x.shape != y.shape or np.any(np.diff(x) <= 0):
+            raise ValueError("monotone_cubic needs >= 2 strictly increasing knots with one value "
+                             "each")
+        flat = np.asarray(xq, dtype=float).reshape(-1)
+        knots.append(x)
+        knot_values.append(y)
+        knot_slopes.append(_slopes(x, y))
+        local = np.clip(np.searchsorted(x, flat, side="right") - 1, 0, x.size - 2)
+        intervals.append(local + base)
+        flats.append(flat)
+        # the first and last knot of each query's curve, for the extrapolation
+        firsts.append(np.full(flat.size, base))
+        lasts.append(np.full(flat.size, base + x.size - 1))
+        base += x.size
+    if not knots:
+        return np.zeros(0), np.zeros(0)
+    x, y, slopes = (np.concatenate(parts) for parts in (knots, knot_values, knot_slopes))
+    i, flat = np.concatenate(intervals), np.concatenate(flats)
+    first, last = np.concatenate(firsts), np.concatenate(lasts)
     h = x[i + 1] - x[i]
     s = (flat - x[i]) / h
     h00 = (1 + 2 * s) * (1 - s) ** 2
@@ -79,8 +107,8 @@ def monotone_cubic(x, y, xq, extrapolate: str = "linear") -> tuple[np.ndarray, n
     d01 = -d00
     d11 = 3 * s * s - 2 * s
     derivs = (d00 * y[i] + d01 * y[i + 1]) / h + d10 * slopes[i] + d11 * slopes[i + 1]
-    before, after = flat < x[0], flat > x[-1]
-    values = np.where(before, y[0] + slopes[0] * (flat - x[0]), values)
-    values = np.where(after, y[-1] + slopes[-1] * (flat - x[-1]), values)
-    derivs = np.where(before, slopes[0], np.where(after, slopes[-1], derivs))
-    return values.reshape(q.shape), derivs.reshape(q.shape)
+    before, after = flat < x[first], flat > x[last]
+    values = np.where(before, y[first] + slopes[first] * (flat - x[first]), values)
+    values = np.where(after, y[last] + slopes[last] * (flat - x[last]), values)
+    derivs = np.where(before, slopes[first], np.where(after, slopes[last], derivs))
+    return values, derivs

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import PchipInterpolator
 
-from laughsynth.curves import monotone_cubic
+from laughsynth.curves import monotone_cubic, monotone_cubics
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -36,3 +36,20 @@ def test_bad_knots_are_refused():
         monotone_cubic([0.0, 0.0], [1.0, 2.0], [0.5])
     with pytest.raises(ValueError):
         monotone_cubic([0.0], [1.0], [0.5])
+
+
+def test_many_curves_at_once_each_match_scipy_pchip_and_extrapolate_from_their_own_ends():
+    rng = np.random.default_rng(9)
+    curves, queries, expected = [], [], []
+    for k in range(12):
+        n = int(rng.integers(2, 8))
+        x = np.cumsum(rng.uniform(0.05, 1.0, n)) + 10 * k  # the curves' knots overlap
+        y = rng.normal(size=n)
+        q = np.linspace(x[0], x[-1], int(rng.integers(0, 40)))  # some curves have no query
+        reference = PchipInterpolator(x, y)
+        curves.append((x, y))
+        queries.append(np.concatenate([q, [x[0] - 1.0, x[-1] + 2.0]]))
+        expected.append(np.concatenate([reference(q), [y[0] - reference(x[0], 1),
+                                                        y[-1] + 2.0 * reference(x[-1], 1)]]))
+    values, _ = monotone_cubics(curves, queries)
+    np.testing.assert_allclose(values, np.concatenate(expected), atol=1e-10)

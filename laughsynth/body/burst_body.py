@@ -52,6 +52,7 @@ from .pulses import (
     PULSE_LAG_S,
     Pulse,
     PulseBout,
+    bouts_displacement,
     find_pulses,
     loudness_weights,
     pulse_bout,
@@ -225,9 +226,11 @@ class BurstBody:
         ordered = is_ordered(flat)
         # each bout on its own frames only: the cost grows with the duration, not with the
         # number of bouts times the number of frames
-        for bout in self.bouts:
-            span = time_span(flat, bout.start_s, bout.end_s, closed=True, ordered=ordered)
-            out_flat[span] += bout.displacement(flat[span], self.fps)
+        spans = [time_span(flat, bout.start_s, bout.end_s, closed=True, ordered=ordered)
+                 for bout in self.bouts]
+        rises = bouts_displacement(self.bouts, [flat[span] for span in spans], self.fps)
+        for span, rise in zip(spans, rises):  # in bout order, as overlapping bouts add up
+            out_flat[span] += rise
         return out
 
     def evaluate(self, times_s) -> dict:

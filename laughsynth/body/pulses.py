@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..bursts import DEFAULT_MAX_PAUSE_S, find_bursts
-from ..curves import monotone_cubic
+from ..curves import monotone_cubic, monotone_cubics
 from ..transcript import Transcript
 from .harmonics import band_limit_gain
 
@@ -173,12 +173,7 @@ class PulseBout:
     def displacement(self, times_s, fps: float | None = None) -> np.ndarray:
         """The bout's displacement (head heights) at ``times_s``, 0 outside [start_s, end_s]."""
         t = np.asarray(times_s, dtype=float)
-        out = np.zeros(t.shape)
-        if not ((t >= self.start_s) & (t <= self.end_s)).any():
-            return out
-        active, shape, rate_hz = self.shape_and_rate(t)
-        out[active] = self.amplitude(t[active]) * frame_rate_gain(rate_hz, fps) * shape
-        return out
+        return bouts_displacement([self], [t.reshape(-1)], fps)[0].reshape(t.shape)
 
     def pulse_shape(self, times_s) -> np.ndarray:
         """(1 - cos phi) / 2 inside the bout, 0 outside: the pulses' timing without their size."""
@@ -188,6 +183,39 @@ class PulseBout:
         if active.any():
             out[active] = 0.5 * (1.0 - np.cos(self.phase(t[active])[0]))
         return out
+
+
+def bouts_displacement(bouts, times, fps: float | None = None) -> list[np.ndarray]:
+    """:meth:`PulseBout.displacement` of many bouts in one pass (the same arithmetic).
+
+    ``times`` holds one 1-D array of times (seconds) per bout; returns one displacement array
+    (head heights) per bout. A long laugh has hundreds of bouts of a few frames each: evaluated
+    one by one, their cost is numpy's per-call overhead.
+    """
+    times = [np.asarray(t, dtype=float).reshape(-1) for t in times]
+    actives = [(t >= bout.start_s) & (t <= bout.end_s) for bout, t in zip(bouts, times)]
+    inside = [t[active] for t, active in zip(times, actives)]
+    phase, rate = monotone_cubics([(b.knots_s, b.knot_phases) for b in bouts], inside)
+    shape = 0.5 * (1.0 - np.cos(phase))
+    gain = frame_rate_gain(rate / (2 * np.pi), fps)
+    varying = [k for k, bout in enumerate(bouts) if bout.peaks_s.size > 1]
+    amplitude, _ = monotone_cubics(
+        [(bouts[k].peaks_s, bouts[k].amplitudes) for k in varying],
+        [np.clip(inside[k], bouts[k].peaks_s[0], bouts[k].peaks_s[-1]) for k in varying])
+    amplitude_starts = dict(zip(varying, np.cumsum([0] + [inside[k].size for k in varying])))
+    out, start = [], 0
+    for k, (bout, t, active) in enumerate(zip(bouts, times, actives)):
+        n = inside[k].size
+        displacement = np.zeros(t.shape)
+        if n:
+            if k in amplitude_starts:
+                level = amplitude[amplitude_starts[k]:amplitude_starts[k] + n]
+            else:  # one pulse: its amplitude throughout
+                level = np.full(n, float(bout.amplitudes[0]))
+            displacement[active] = level * gain[start:start + n] * shape[start:start + n]
+        out.append(displacement)
+        start += n
+    return out
 
 
 def pulse_bout(peaks_s, amplitudes, single_period_s: float) -> PulseBout:

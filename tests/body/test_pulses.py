@@ -9,6 +9,7 @@ from laughsynth.body.pulses import (
     LOUDNESS_FLOOR,
     LOUDNESS_RANGE_DB,
     SMOOTH_FRACTION,
+    bouts_displacement,
     find_pulses,
     frame_rate_gain,
     loudness_weights,
@@ -84,3 +85,18 @@ def test_pulses_are_timed_on_the_intensity_peak_inside_each_burst():
     assert pulses[1].time_s == pytest.approx(0.6)  # the burst's middle
     assert pulses[0].level_db == pytest.approx(70.0, abs=0.1)
     assert math.isfinite(pulses[1].level_db)
+
+
+def test_many_bouts_at_once_are_each_bout_on_its_own():
+    # a pulse peaks at its amplitude; halfway between two peaks of one bout it is near rest;
+    # outside its span it is 0: the same facts hold bout by bout when all are evaluated together
+    bouts = [pulse_bout(np.array([1.0, 1.2, 1.45]), np.array([0.02, 0.04, 0.03]), 0.2),
+             pulse_bout(np.array([3.0]), np.array([0.05]), 0.25),
+             pulse_bout(np.array([5.0, 5.3]), np.array([0.01, 0.02]), 0.3)]
+    times = [np.array([1.0, 1.2, 1.45, 0.5]), np.array([3.0, 4.0]), np.array([5.0, 5.3, 6.0])]
+    got = bouts_displacement(bouts, times, fps=None)
+    np.testing.assert_allclose(got[0], [0.02, 0.04, 0.03, 0.0], atol=1e-12)
+    np.testing.assert_allclose(got[1], [0.05, 0.0], atol=1e-12)
+    np.testing.assert_allclose(got[2], [0.01, 0.02, 0.0], atol=1e-12)
+    for bout, t, rise in zip(bouts, times, got):
+        np.testing.assert_array_equal(rise, bout.displacement(t))
