@@ -11,11 +11,13 @@ from segment_db import FRIC, SIL, A, E, make_db
 
 from laughsynth.bundle import UnitSelectionOptions
 from laughsynth.errors import InputError
+from laughsynth.face import selection
 from laughsynth.face.concatenation import synthesize_upper_face
 from laughsynth.face.selection import (
     DEFAULT_CONTINUITY_WEIGHT,
     DEFAULT_DURATION_WEIGHT,
     DEFAULT_MAX_CANDIDATES,
+    continuity_cost,
     random_same_class_units,
     select_units,
     selection_cost,
@@ -89,6 +91,69 @@ def test_dp_equals_brute_force_minimum(weights):
                     for path in itertools.product(*pools))
         got = independent_cost(frames_list, durations, classes, chosen, td, w_dur, w_cont)
         assert got == pytest.approx(brute, abs=1e-9)
+
+
+def reference_dp_cost(frames_list, durations, classes, targets_c, targets_d, k, w_dur, w_cont):
+    """The minimum total cost over each target's k closest-duration candidates, by a plain
+    float64 Viterbi on the raw frames (no ties: the durations are continuous)."""
+    all_frames = np.vstack(frames_list)
+    std = all_frames.std(axis=0)
+    scale = np.where(std > 1e-9, std, 1.0)
+    lists = []
+    for key, duration in zip(targets_c, targets_d):
+        pool = np.flatnonzero(classes == key)
+        lists.append(pool[np.argsort(np.abs(durations[pool] - duration))[:k]])
+    best = w_dur * np.abs(durations[lists[0]] - targets_d[0])
+    for t in range(1, len(lists)):
+        ends = np.array([frames_list[p][-1] for p in lists[t - 1]]) / scale
+        starts = np.array([frames_list[c][0] for c in lists[t]]) / scale
+        jumps = np.sqrt(((ends[:, None, :] - starts[None, :, :]) ** 2).sum(axis=2))
+        best = (best[:, None] + w_cont * jumps).min(axis=0) \
+            + w_dur * np.abs(durations[lists[t]] - targets_d[t])
+    return best.min()
+
+
+@pytest.mark.parametrize("table", [True, False])
+def test_dp_over_many_blocks_reaches_the_reference_minimum(table, monkeypatch):
+    # 300 targets cross the DP's blocks of joins; pools of unequal size (one smaller than
+    # max_candidates) pad the candidate lists. ``table`` False forces the batched products.
+    if not table:
+        monkeypatch.setattr(selection._StepCosts, "MAX_TABLE", 0)
+    rng = np.random.default_rng(21)
+    sizes = {1: 3, 2: 12, 3: 30}
+    frames_list, classes = [], []
+    for key, size in sizes.items():
+        for _ in range(size):
+            frames_list.append(rng.normal(size=(int(rng.integers(1, 5)), 4)) * [1, 5, 20, 100])
+            classes.append(key)
+    classes = np.array(classes)
+    durations = rng.uniform(0.05, 0.4, classes.size)
+    db = make_db(frames_list, classes, durations=durations)
+    targets_c = rng.integers(1, 4, 300)
+    targets_d = rng.uniform(0.05, 0.4, 300)
+    weights = {"duration_weight": 1.0, "continuity_weight": 1.0}  # both terms matter
+    chosen = select_units(db, targets_c, targets_d, max_candidates=8, **weights)
+    got = independent_cost(frames_list, durations, classes, chosen, targets_d, 1.0, 1.0)
+    minimum = reference_dp_cost(frames_list, durations, classes, targets_c, targets_d, 8,
+                                1.0, 1.0)
+    # float32 distances: the minimum up to their rounding over 300 joins
+    assert got == pytest.approx(minimum, rel=1e-6)
+    greedy = select_units(db, targets_c, targets_d, max_candidates=8, method="greedy",
+                          **weights)
+    assert independent_cost(frames_list, durations, classes, greedy, targets_d, 1.0, 1.0) \
+        > minimum * 1.01  # not a problem the duration or the next join alone decides
+
+
+def test_batched_distances_equal_the_continuity_cost():
+    rng = np.random.default_rng(4)
+    db, *_ = random_problem(rng, n_segments=40, d=5)
+    previous, following = rng.integers(0, 40, (3, 7)), rng.integers(0, 40, (3, 6))
+    ends32, starts32 = db.end_frames.astype(np.float32), db.start_frames.astype(np.float32)
+    batched = selection._distances(ends32, starts32, np.einsum("ij,ij->i", ends32, ends32),
+                                   np.einsum("ij,ij->i", starts32, starts32), previous, following)
+    for b in range(3):
+        np.testing.assert_allclose(batched[b], continuity_cost(db, previous[b], following[b]),
+                                   rtol=1e-4, atol=1e-4)
 
 
 def test_continuity_weight_zero_picks_closest_duration():
