@@ -114,6 +114,9 @@ def selection_cost(
 #: per target cost more in overhead than in arithmetic), small enough to stay in cache
 #: (128 x 100 x 100 float32 = 5 MB).
 _DP_BLOCK = 128
+#: Phonemes whose candidate pools are shuffled and sorted at a time (bounds the memory: 1024 x
+#: 438 candidates x 8 bytes = 3.6 MB per array with the shipped model).
+_SORT_CHUNK = 1024
 
 
 def _candidate_lists(db, classes, durations, max_candidates, rng):
@@ -123,12 +126,11 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
     candidate indices, cheapest first, ``costs`` their duration costs (s); the padding after
     ``counts[t]`` repeats a valid index with cost ``inf``. Each phoneme's pool is shuffled by its
     own seeded permutation, drawn in phoneme order, and a stable sort keeps that order among equal
-    costs; phonemes of one class are then sorted together (one row-wise stable sort is the same
-    as one sort per row).
+    costs. The phonemes of one class in a chunk of :data:`_SORT_CHUNK` phonemes are sorted
+    together (one row-wise stable sort is the same as one sort per row; the chunks bound the
+    memory of the shuffled pools on long inputs).
     """
     pools = {int(key): db.candidates(int(key)) for key in np.unique(classes)}
-    # drawn in phoneme order, so every phoneme gets the permutation the seeded stream gives it
-    permutations = [rng.permutation(pools[int(key)].shape[0]) for key in classes]
     width = max(pool.shape[0] for pool in pools.values())
     if max_candidates is not None:
         width = min(width, max_candidates)
@@ -136,16 +138,22 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
     candidates = np.zeros((n_targets, width), dtype=np.int64)
     costs = np.full((n_targets, width), np.inf)
     counts = np.empty(n_targets, dtype=np.int64)
-    for key, pool in pools.items():
-        rows = np.flatnonzero(classes == key)
-        shuffled = pool[np.stack([permutations[row] for row in rows])]
-        pool_costs = np.abs(db.durations_s[shuffled] - durations[rows, None])
-        order = np.argsort(pool_costs, axis=1, kind="stable")[:, :width]
-        kept = order.shape[1]
-        candidates[rows, :kept] = np.take_along_axis(shuffled, order, axis=1)
-        candidates[rows, kept:] = pool[0]
-        costs[rows, :kept] = np.take_along_axis(pool_costs, order, axis=1)
-        counts[rows] = kept
+    for chunk in range(0, n_targets, _SORT_CHUNK):
+        keys = classes[chunk:chunk + _SORT_CHUNK]
+        # drawn in phoneme order, so every phoneme gets the permutation the seeded stream gives it
+        permutations = [rng.permutation(pools[int(key)].shape[0]) for key in keys]
+        for key in np.unique(keys):
+            pool = pools[int(key)]
+            local = np.flatnonzero(keys == key)
+            rows = chunk + local
+            shuffled = pool[np.stack([permutations[row] for row in local])]
+            pool_costs = np.abs(db.durations_s[shuffled] - durations[rows, None])
+            order = np.argsort(pool_costs, axis=1, kind="stable")[:, :width]
+            kept = order.shape[1]
+            candidates[rows, :kept] = np.take_along_axis(shuffled, order, axis=1)
+            candidates[rows, kept:] = pool[0]
+            costs[rows, :kept] = np.take_along_axis(pool_costs, order, axis=1)
+            counts[rows] = kept
     return candidates, costs, counts
 
 
@@ -176,10 +184,10 @@ class _StepCosts:
     candidate runs along the last, contiguous axis.
 
     When the candidates in use are few enough, the distances between all of them are computed
-    once and each block is gathered from that table (3600 targets x 100 x 100 candidates share
-    fewer than 1500 segments in the shipped model: the table is 100 times smaller than the
-    blocks); otherwise each block is one batched matrix product. Both compute every distance
-    with the same float32 operations from the same operands.
+    once and each block is gathered from that table (the 3600 targets x 100 x 100 candidates of
+    100 laughs share the shipped model's 1462 segments: a table of 2.1 million distances against
+    36 million in the blocks); otherwise each block is one batched matrix product. Both compute
+    every distance with the same float32 operations from the same operands.
     """
 
     #: Largest table of distances (segments in use) kept: 4096^2 float32 = 64 MiB.
@@ -199,13 +207,15 @@ class _StepCosts:
             distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
                                   used, used)
             self.table = np.ascontiguousarray((w_cont * distance).T).reshape(-1)
-            self.positions = positions.reshape(candidates.shape)
-            self.rows = self.positions * used.size
+            self.n_used = used.size
+            # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
+            self.positions = positions.reshape(candidates.shape).astype(np.int32)
 
     def block(self, first: int, stop: int) -> np.ndarray:
         """Join costs into targets ``first`` .. ``stop - 1`` from their predecessors."""
         if self.table is not None:
-            index = self.rows[first:stop, :, None] + self.positions[first - 1:stop - 1, None, :]
+            rows = self.positions[first:stop].astype(np.int64) * self.n_used
+            index = rows[:, :, None] + self.positions[first - 1:stop - 1, None, :]
             return np.take(self.table, index)
         distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
                               self.candidates[first - 1:stop - 1], self.candidates[first:stop])
@@ -216,8 +226,13 @@ def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) ->
     """The global minimum of the total cost over the candidate lists (dynamic programming)."""
     n_targets, width = candidates.shape
     padding = np.arange(width)[None, :] >= counts[:, None]
-    # padded states cost inf whatever the weight (0 * inf would be nan)
-    node = np.where(padding, np.inf, w_dur * np.where(padding, 0.0, costs))
+    # the node costs in place of the duration costs (the lists are this search's own); padded
+    # states cost inf whatever the weight (0 * inf would be nan)
+    node = costs
+    node[padding] = 0.0
+    node *= w_dur
+    node[padding] = np.inf
+    del padding
     # best[j] = cheapest total cost of any path ending in candidate j of phoneme t.
     # Distances in float32 (pose distances of order 1-10, summed in float64): the K x K
     # distance matrices are most of the work, and float32 makes them 1.6x cheaper.

@@ -144,6 +144,18 @@ def test_dp_over_many_blocks_reaches_the_reference_minimum(table, monkeypatch):
         > minimum * 1.01  # not a problem the duration or the next join alone decides
 
 
+def test_tie_breaking_does_not_depend_on_how_many_phonemes_are_sorted_at_once(monkeypatch):
+    # durations on a frame grid tie often, so the seeded shuffles decide; each phoneme must get
+    # its own shuffle in phoneme order whatever the chunking of the sort
+    rng = np.random.default_rng(8)
+    db, *_ = random_problem(rng, n_segments=30, n_targets=1)
+    db.durations_s[:] = np.round(db.durations_s * 10) / 10
+    targets_c, targets_d = rng.integers(1, 4, 40), np.round(rng.uniform(0.1, 0.4, 40), 1)
+    whole = select_units(db, targets_c, targets_d, max_candidates=4, seed=5)
+    monkeypatch.setattr(selection, "_SORT_CHUNK", 3)
+    assert np.array_equal(select_units(db, targets_c, targets_d, max_candidates=4, seed=5), whole)
+
+
 def test_batched_distances_equal_the_continuity_cost():
     rng = np.random.default_rng(4)
     db, *_ = random_problem(rng, n_segments=40, d=5)
