@@ -7,6 +7,8 @@ is its own laughter episode), made by ``bench_render.make_input``. The **floor**
 ``bench_render.py``: read, resample to 16 kHz, Praat pitch and intensity at 16 kHz. Floor and
 render are timed interleaved in one run and the fastest of ``--repeat`` runs of each is kept
 (slower runs measure other load on the machine). Prints both times and ``render / floor``.
+To time another checkout, run it from outside the worktree with ``PYTHONPATH`` set to that
+checkout (the line ``laughsynth from`` says which one was timed).
 """
 
 from __future__ import annotations
@@ -42,6 +44,7 @@ def main(argv=None) -> int:
             best = bench_render.interleaved(
                 {"floor": lambda: floor(str(audio)),
                  "render": lambda: laughsynth.render(audio, transcript)}, args.repeat)
+    print(f"laughsynth from {Path(laughsynth.__file__).parent}")
     print(f"{args.laughs} laughs, {duration:.1f} s of audio, best of {args.repeat}")
     print(f"floor   {best['floor']:.3f} s")
     print(f"render  {best['render']:.3f} s")
