@@ -200,7 +200,11 @@ class _StepCosts:
         self.end_sq = np.einsum("ij,ij->i", self.ends32, self.ends32)
         self.start_sq = np.einsum("ij,ij->i", self.starts32, self.starts32)
         self.candidates = candidates
-        used, positions = np.unique(candidates, return_inverse=True)
+        # the segments in use and each candidate's position among them, without sorting the
+        # T x K candidates (np.unique would cost more than the table)
+        in_use = np.zeros(db.n_segments, dtype=bool)
+        in_use[candidates] = True
+        used = np.flatnonzero(in_use)
         self.table = None
         if used.size <= self.MAX_TABLE and used.size ** 2 <= candidates.size * candidates.shape[1]:
             # table[f, p] = cost of the join from segment used[p] to segment used[f]
@@ -209,7 +213,9 @@ class _StepCosts:
             self.table = np.ascontiguousarray((w_cont * distance).T).reshape(-1)
             self.n_used = used.size
             # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
-            self.positions = positions.reshape(candidates.shape).astype(np.int32)
+            position_of = np.zeros(db.n_segments, dtype=np.int32)
+            position_of[used] = np.arange(used.size, dtype=np.int32)
+            self.positions = position_of[candidates]
 
     def block(self, first: int, stop: int) -> np.ndarray:
         """Join costs into targets ``first`` .. ``stop - 1`` from their predecessors."""
