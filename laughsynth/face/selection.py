@@ -253,15 +253,15 @@ def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) ->
         if step_costs is not None:
             steps = step_costs.block(first, stop)
         for t in range(first, stop):
+            arg = back[t]
             if step_costs is not None:
                 np.add(best, steps[t - first], out=through)
-                arg = through.argmin(axis=1)
+                through.argmin(axis=1, out=arg)
                 best = flat_through.take(arg + row_starts)
             else:  # every candidate follows the cheapest previous one
-                arg = np.full(width, best.argmin())
+                arg[:] = best.argmin()
                 best = best[arg]
             best += node[t]
-            back[t] = arg
     path = np.empty(n_targets, dtype=np.int64)
     path[-1] = int(np.argmin(best))
     for t in range(n_targets - 1, 0, -1):
