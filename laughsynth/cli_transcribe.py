@@ -60,8 +60,9 @@ def transcript_summary(transcript) -> str:
     bursts = find_bursts(transcript)
     rate = burst_rate_hz(transcript)
     inhalations = sum(1 for s in transcript.segments if s.inhaled)
-    return (f"{len(bursts)} bursts, burst rate "
-            f"{'n/a' if rate is None else f'{rate:.2f} Hz'}, {inhalations} inhaled segments")
+    return (f"{len(bursts)} burst{'' if len(bursts) == 1 else 's'}, burst rate "
+            f"{'n/a' if rate is None else f'{rate:.2f} Hz'}, {inhalations} inhaled "
+            f"segment{'' if inhalations == 1 else 's'}")
 
 
 def add_transcribe(sub) -> None:

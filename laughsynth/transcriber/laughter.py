@@ -13,6 +13,8 @@ gaps. Within each run of sound (frames apart by less than
   (at least :data:`GAP_DEPTH_DB` below the lower nucleus: a closure), *and* their spectra
   (cepstra c1..c12 averaged over +-20 ms) lie within :data:`NUCLEUS_DISTANCE` of each other
   (Euclidean, in the features' units of 10 dB): the same vowel again;
+* a run of at most :data:`NEIGHBOUR_MAX_NUCLEI` nuclei with breathy or deep gaps, within
+  :data:`NEIGHBOUR_GAP_S` of laughter, is laughter (a bout's tail whose vowel drifts);
 * a **chain** of at least :data:`MIN_CHAIN` linked nuclei is laughter, from the lowest point of
   the intensity before its first nucleus to the lowest point after its last (so its h's and
   the inhalation that closes it are kept); a run holding only two nuclei, linked, is a two-pulse
@@ -54,6 +56,12 @@ MIN_SHORT_SOUND_S = 0.05
 #: more than _SHORT_SOUND_RANGE_DB below the run's loudest short-time frame.
 _SHORT_SOUND_MARGIN_DB = 6.0
 _SHORT_SOUND_RANGE_DB = 20.0
+#: A short run (at most this many nuclei) this close to a laughter span, seconds, is a bout of
+#: the same laugh when its gaps are breathy or deep, whether or not its vowels repeat closely:
+#: the last calls of a bout change their vowel as the pitch falls, and a laughter episode goes
+#: on through pauses under a second (:data:`laughsynth.bursts.DEFAULT_EPISODE_SILENCE_S`).
+NEIGHBOUR_MAX_NUCLEI = 2
+NEIGHBOUR_GAP_S = 1.0
 #: Frames either side of a peak averaged into its nucleus spectrum.
 _NUCLEUS_HALF = 2
 
@@ -72,10 +80,12 @@ def _sound_runs(path: np.ndarray, silence: np.ndarray, step_s: float) -> list[tu
     return [(a, b) for a, b in runs]
 
 
-def nucleus_links(frames: Frames, cepstra: np.ndarray, peaks: np.ndarray) -> np.ndarray:
+def nucleus_links(frames: Frames, cepstra: np.ndarray, peaks: np.ndarray,
+                  *, repeat: bool = True) -> np.ndarray:
     """For each pair of consecutive nuclei: do they look like two pulses of one bout?
 
-    True when the stretch between them is a breathy or deep gap and their spectra repeat.
+    True when the stretch between them is a breathy or deep gap and (with ``repeat``) their
+    spectra repeat.
     """
     env = frames.envelope_db
     n = cepstra.shape[0]
@@ -86,7 +96,8 @@ def nucleus_links(frames: Frames, cepstra: np.ndarray, peaks: np.ndarray) -> np.
     for i, (left, right) in enumerate(zip(peaks[:-1], peaks[1:])):
         depth = min(env[left], env[right]) - float(np.min(env[left: right + 1]))
         breathy = float(np.min(frames.periodicity[left: right + 1])) < GAP_VOICING
-        links[i] = (breathy or depth >= GAP_DEPTH_DB) and distance[i] < NUCLEUS_DISTANCE
+        links[i] = (breathy or depth >= GAP_DEPTH_DB) and (
+            not repeat or distance[i] < NUCLEUS_DISTANCE)
     return links
 
 
@@ -134,6 +145,7 @@ def silence_non_laughter(path: np.ndarray, states: tuple[str, ...], frames: Fram
     keep = np.zeros(path.size, dtype=bool)
     level = 10.0 * np.log10(np.sum(10.0 ** (frames.mel_db / 10.0), axis=1))
     short_sound = level >= np.percentile(level, 5.0) + _SHORT_SOUND_MARGIN_DB
+    neighbours = []  # short runs that are laughter if a laugh is next to them
     for first, end in _sound_runs(path, silent, frames.step_s):
         peaks = landmarks.peaks[(landmarks.peaks >= first) & (landmarks.peaks < end)]
         peaks = peaks[nucleus[peaks]]
@@ -145,9 +157,16 @@ def silence_non_laughter(path: np.ndarray, states: tuple[str, ...], frames: Fram
                                and np.count_nonzero(sounding) * frames.step_s
                                >= MIN_SHORT_SOUND_S)
             continue
-        for a, b in laughter_spans(frames, peaks, nucleus_links(frames, cepstra, peaks),
-                                   first, end):
+        spans = laughter_spans(frames, peaks, nucleus_links(frames, cepstra, peaks), first, end)
+        for a, b in spans:
             keep[a:b] = True
+        if not spans and peaks.size <= NEIGHBOUR_MAX_NUCLEI and \
+                np.all(nucleus_links(frames, cepstra, peaks, repeat=False)):
+            neighbours.append((first, end))
+    reach = int(round(NEIGHBOUR_GAP_S / frames.step_s))
+    for first, end in neighbours:
+        if np.any(keep[max(first - reach, 0):first]) or np.any(keep[end:end + reach]):
+            keep[first:end] = True
     dropped = ~keep & ~silent
     path = np.where(dropped, sil, path)
     silenced = [((a - 0.5) * frames.step_s if a else 0.0,

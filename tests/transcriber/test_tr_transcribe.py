@@ -103,3 +103,15 @@ def test_a_click_in_silence_is_not_a_burst():
     quiet = np.random.default_rng(1).normal(0.0, 1e-4, 2 * RATE)
     quiet[RATE] = 0.9
     assert transcribe((quiet, RATE)).phonemes == ("sil",)
+
+
+def test_a_soft_giggles_short_second_bout_is_laughter_too():
+    # measure_body's soft giggle: its second bout holds two calls whose vowel drifts as the
+    # pitch falls (cepstral distance just over the repeat threshold), 0.34 s after the first
+    plan, samples = make_laugh(voices(8)[1], seed=0, sample_rate=RATE, intensity=0.15,
+                               pulse_rate_hz=5.5, n_bouts=2, bout_kinds="ic")
+    onsets = plan.pulse_onsets_s()
+    assert [len(bout) for bout in onsets] == [4, 2]
+    found = np.array([b.start_s for b in find_bursts(transcribe((samples, RATE)))])
+    assert found.size == 6
+    assert np.all(np.abs(found[4:] - np.asarray(onsets[1])) < 0.05)
