@@ -109,24 +109,59 @@ def selection_cost(
 
 
 # -- selection ------------------------------------------------------------------------------------
+#: Targets whose K x K distance matrices the DP computes in one batched matrix product: large
+#: enough that the per-call overhead of numpy no longer dominates (K = 100, d = 19: one product
+#: per target cost more in overhead than in arithmetic), small enough to stay in cache
+#: (128 x 100 x 100 float32 = 5 MB).
+_DP_BLOCK = 128
+#: Phonemes whose candidate pools are shuffled and sorted at a time (bounds the memory: 1024 x
+#: 438 candidates x 8 bytes = 3.6 MB per array with the shipped model).
+_SORT_CHUNK = 1024
+
+
 def _candidate_lists(db, classes, durations, max_candidates, rng):
-    """Per phoneme: (candidate indices, their duration costs), the K cheapest by duration."""
-    lists = []
-    for key, duration in zip(classes, durations):
-        cands = db.candidates(int(key))
-        cands = cands[rng.permutation(cands.shape[0])]  # seeded tie-breaking order
-        costs = duration_cost(db, cands, duration)
-        order = np.argsort(costs, kind="stable")
-        if max_candidates is not None:
-            order = order[:max_candidates]
-        lists.append((cands[order], costs[order]))
-    return lists
+    """Per phoneme, the K cheapest candidates by duration cost, as padded arrays.
+
+    Returns ``(candidates, costs, counts)``: ``candidates[t, :counts[t]]`` are phoneme t's
+    candidate indices, cheapest first, ``costs`` their duration costs (s); the padding after
+    ``counts[t]`` repeats a valid index with cost ``inf``. Each phoneme's pool is shuffled by its
+    own seeded permutation, drawn in phoneme order, and a stable sort keeps that order among equal
+    costs. The phonemes of one class in a chunk of :data:`_SORT_CHUNK` phonemes are sorted
+    together (one row-wise stable sort is the same as one sort per row; the chunks bound the
+    memory of the shuffled pools on long inputs).
+    """
+    pools = {int(key): db.candidates(int(key)) for key in np.unique(classes)}
+    width = max(pool.shape[0] for pool in pools.values())
+    if max_candidates is not None:
+        width = min(width, max_candidates)
+    n_targets = len(classes)
+    candidates = np.zeros((n_targets, width), dtype=np.int64)
+    costs = np.full((n_targets, width), np.inf)
+    counts = np.empty(n_targets, dtype=np.int64)
+    for chunk in range(0, n_targets, _SORT_CHUNK):
+        keys = classes[chunk:chunk + _SORT_CHUNK]
+        # drawn in phoneme order, so every phoneme gets the permutation the seeded stream gives it
+        permutations = [rng.permutation(pools[int(key)].shape[0]) for key in keys]
+        for key in np.unique(keys):
+            pool = pools[int(key)]
+            local = np.flatnonzero(keys == key)
+            rows = chunk + local
+            shuffled = pool[np.stack([permutations[row] for row in local])]
+            pool_costs = np.abs(db.durations_s[shuffled] - durations[rows, None])
+            order = np.argsort(pool_costs, axis=1, kind="stable")[:, :width]
+            kept = order.shape[1]
+            candidates[rows, :kept] = np.take_along_axis(shuffled, order, axis=1)
+            candidates[rows, kept:] = pool[0]
+            costs[rows, :kept] = np.take_along_axis(pool_costs, order, axis=1)
+            counts[rows] = kept
+    return candidates, costs, counts
 
 
-def _greedy_path(db, lists, w_dur: float, w_cont: float) -> np.ndarray:
+def _greedy_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:
     """The paper's search: per phoneme, the cheapest candidate given the previous choice."""
-    chosen = np.empty(len(lists), dtype=np.int64)
-    for t, (cands, dur_costs) in enumerate(lists):
+    chosen = np.empty(candidates.shape[0], dtype=np.int64)
+    for t in range(candidates.shape[0]):
+        cands, dur_costs = candidates[t, :counts[t]], costs[t, :counts[t]]
         total = w_dur * dur_costs
         if t > 0 and w_cont > 0:
             total = total + w_cont * continuity_cost(db, chosen[t - 1], cands)[0]
@@ -134,36 +169,104 @@ def _greedy_path(db, lists, w_dur: float, w_cont: float) -> np.ndarray:
     return chosen
 
 
-def _viterbi_path(db, lists, w_dur: float, w_cont: float) -> np.ndarray:
+def _distances(ends32, starts32, end_sq, start_sq, previous, following) -> np.ndarray:
+    """Scaled distances from the ends of segments ``previous`` (P,) to the starts of segments
+    ``following`` (F,), float32, shape (P, F): ``|e|^2 + |s|^2 - 2 e.s``, one matrix product
+    instead of a (P, F, d) temporary."""
+    squared = end_sq[previous][..., :, None] + start_sq[following][..., None, :]
+    squared -= 2.0 * np.matmul(ends32[previous], np.swapaxes(starts32[following], -1, -2))
+    return np.sqrt(np.maximum(squared, 0.0, out=squared), out=squared)
+
+
+class _StepCosts:
+    """``w_cont`` times the scaled distances of the DP's joins, a block of targets at a time,
+    shape (B, K_following, K_previous): transposed, so that the DP's minimum over the previous
+    candidate runs along the last, contiguous axis.
+
+    When the candidates in use are few enough, the distances between all of them are computed
+    once and each block is gathered from that table (the 3600 targets x 100 x 100 candidates of
+    100 laughs share the shipped model's 1462 segments: a table of 2.1 million distances against
+    36 million in the blocks); otherwise each block is one batched matrix product. Both compute
+    every distance with the same float32 operations from the same operands.
+    """
+
+    #: Largest table of distances (segments in use) kept: 4096^2 float32 = 64 MiB.
+    MAX_TABLE = 4096
+
+    def __init__(self, db, candidates, w_cont: float):
+        self.w_cont = w_cont
+        self.ends32 = db.end_frames.astype(np.float32)
+        self.starts32 = db.start_frames.astype(np.float32)
+        self.end_sq = np.einsum("ij,ij->i", self.ends32, self.ends32)
+        self.start_sq = np.einsum("ij,ij->i", self.starts32, self.starts32)
+        self.candidates = candidates
+        # the segments in use and each candidate's position among them, without sorting the
+        # T x K candidates (np.unique would cost more than the table)
+        in_use = np.zeros(db.n_segments, dtype=bool)
+        in_use[candidates] = True
+        used = np.flatnonzero(in_use)
+        self.table = None
+        if used.size <= self.MAX_TABLE and used.size ** 2 <= candidates.size * candidates.shape[1]:
+            # table[f, p] = cost of the join from segment used[p] to segment used[f]
+            distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
+                                  used, used)
+            self.table = np.ascontiguousarray((w_cont * distance).T).reshape(-1)
+            self.n_used = used.size
+            # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
+            position_of = np.zeros(db.n_segments, dtype=np.int32)
+            position_of[used] = np.arange(used.size, dtype=np.int32)
+            self.positions = position_of[candidates]
+
+    def block(self, first: int, stop: int) -> np.ndarray:
+        """Join costs into targets ``first`` .. ``stop - 1`` from their predecessors."""
+        if self.table is not None:
+            rows = self.positions[first:stop].astype(np.int64) * self.n_used
+            index = rows[:, :, None] + self.positions[first - 1:stop - 1, None, :]
+            return np.take(self.table, index)
+        distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
+                              self.candidates[first - 1:stop - 1], self.candidates[first:stop])
+        return np.ascontiguousarray((self.w_cont * distance).transpose(0, 2, 1))
+
+
+def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:
     """The global minimum of the total cost over the candidate lists (dynamic programming)."""
-    n_targets = len(lists)
+    n_targets, width = candidates.shape
+    padding = np.arange(width)[None, :] >= counts[:, None]
+    # the node costs in place of the duration costs (the lists are this search's own); padded
+    # states cost inf whatever the weight (0 * inf would be nan)
+    node = costs
+    node[padding] = 0.0
+    node *= w_dur
+    node[padding] = np.inf
+    del padding
     # best[j] = cheapest total cost of any path ending in candidate j of phoneme t.
     # Distances in float32 (pose distances of order 1-10, summed in float64): the K x K
     # distance matrices are most of the work, and float32 makes them 1.6x cheaper.
-    best = w_dur * lists[0][1]
-    back: list[np.ndarray] = []
-    ends32 = db.end_frames.astype(np.float32)
-    starts32 = db.start_frames.astype(np.float32)
-    end_sq = np.einsum("ij,ij->i", ends32, ends32)
-    start_sq = np.einsum("ij,ij->i", starts32, starts32)
-    for t in range(1, n_targets):
-        prev_cands = lists[t - 1][0]
-        cands, dur_costs = lists[t]
-        if w_cont > 0:
-            squared = end_sq[prev_cands][:, None] + start_sq[cands][None, :]
-            squared -= 2.0 * ends32[prev_cands] @ starts32[cands].T
-            distance = np.sqrt(np.maximum(squared, 0.0, out=squared), out=squared)
-            through = best[:, None] + w_cont * distance
-        else:
-            through = np.broadcast_to(best[:, None], (best.shape[0], cands.shape[0]))
-        arg = np.argmin(through, axis=0)
-        best = through[arg, np.arange(cands.shape[0])] + w_dur * dur_costs
-        back.append(arg)
+    best = node[0]
+    back = np.zeros((n_targets, width), dtype=np.int64)
+    step_costs = _StepCosts(db, candidates, w_cont) if w_cont > 0 and n_targets > 1 else None
+    through = np.empty((width, width))
+    # through[j, arg[j]] as one flat take: a 2-D fancy index costs twice as much per step
+    flat_through, row_starts = through.reshape(-1), np.arange(width) * width
+    for first in range(1, n_targets, _DP_BLOCK):
+        stop = min(first + _DP_BLOCK, n_targets)
+        if step_costs is not None:
+            steps = step_costs.block(first, stop)
+        for t in range(first, stop):
+            arg = back[t]
+            if step_costs is not None:
+                np.add(best, steps[t - first], out=through)
+                through.argmin(axis=1, out=arg)
+                best = flat_through.take(arg + row_starts)
+            else:  # every candidate follows the cheapest previous one
+                arg[:] = best.argmin()
+                best = best[arg]
+            best += node[t]
     path = np.empty(n_targets, dtype=np.int64)
     path[-1] = int(np.argmin(best))
     for t in range(n_targets - 1, 0, -1):
-        path[t - 1] = back[t - 1][path[t]]
-    return np.array([lists[t][0][path[t]] for t in range(n_targets)], dtype=np.int64)
+        path[t - 1] = back[t, path[t]]
+    return candidates[np.arange(n_targets), path]
 
 
 def select_units(
@@ -214,8 +317,8 @@ def select_units(
     rng = np.random.default_rng(seed)
     lists = _candidate_lists(db, classes, durations, max_candidates, rng)
     if method == "greedy":
-        return _greedy_path(db, lists, w_dur, w_cont)
-    return _viterbi_path(db, lists, w_dur, w_cont)
+        return _greedy_path(db, *lists, w_dur, w_cont)
+    return _viterbi_path(db, *lists, w_dur, w_cont)
 
 
 def random_same_class_units(db: SegmentDatabase, target_classes, rng=None) -> np.ndarray:
