@@ -307,6 +307,8 @@ def _add_train(sub) -> None:
                        help="prosody cache, by audio content (default: "
                        "$XDG_CACHE_HOME/laughsynth/prosody)")
     train.add_argument("--no-cache", action="store_true", help="no prosody cache")
+    train.add_argument("--quiet", "-q", action="store_true",
+                       help="print nothing on success (no progress bar, no report)")
     train.set_defaults(func=_cmd_train)
 
 
@@ -461,11 +463,12 @@ def _cmd_train(args) -> int:
     report = train(
         args.corpus, args.output, seed=args.seed, held_out_fraction=args.held_out,
         fps=args.fps, base_model=args.base_model, tier=_tier(args.tier),
-        unknown_labels=args.unknown_labels, progress=not args.no_progress,
+        unknown_labels=args.unknown_labels, progress=not (args.no_progress or args.quiet),
         workers=args.workers,
         cache_dir=None if args.no_cache else args.cache or default_cache_dir(),
     )
-    print(report.text())
+    if not args.quiet:
+        print(report.text())
     return 0
 
 

@@ -335,3 +335,14 @@ def test_manifest_records_the_digest_of_the_files_used(corpus, tmp_path):
     train(corpus, out, progress=False)
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["provenance"]["corpus_sha256"] == _corpus_digest(load_corpus(corpus))
+
+
+def test_train_quiet_prints_nothing_and_writes_the_bundle(corpus, tmp_path, capsys):
+    from laughsynth.cli import main as cli_main
+
+    target = tmp_path / "quiet_model"
+    assert cli_main(["train", str(corpus), "-o", str(target), "-q", "--no-cache",
+                     "--workers", "1"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == ""
+    assert (target / "manifest.json").is_file()
