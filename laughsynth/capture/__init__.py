@@ -20,8 +20,9 @@ Names load lazily, so ``import laughsynth.capture`` imports nothing heavy.
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING
+
+from ..lazy import attach
 
 _LAZY = {
     "MarkerSet": "markerset",
@@ -65,13 +66,4 @@ if TYPE_CHECKING:
     from .rigid import euler_zyx, kabsch
 
 
-def __getattr__(name):
-    if name in _LAZY:
-        value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = attach(__name__, _LAZY)

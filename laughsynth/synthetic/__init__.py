@@ -22,8 +22,9 @@ lazily, so ``import laughsynth.synthetic`` imports nothing heavy.
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING
+
+from ..lazy import attach
 
 _LAZY = {
     "BOUT_KINDS": "plan",
@@ -70,13 +71,4 @@ if TYPE_CHECKING:  # what editors and type checkers see; at run time the names l
     from .voice import Voice, make_laugh, synthesize, voices, write_laugh
 
 
-def __getattr__(name):
-    if name in _LAZY:
-        value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = attach(__name__, _LAZY)
