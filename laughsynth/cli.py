@@ -8,7 +8,6 @@ from __future__ import annotations
 import argparse
 import sys
 import warnings
-from dataclasses import replace
 from pathlib import Path
 
 from .cli_args import (  # noqa: F401 (output_base and the types are the commands' API too)
@@ -607,14 +606,10 @@ def _cmd_render(args) -> int:
                       "whatever its header says (other players read the header)", UserWarning,
                       stacklevel=2)
     audio, transcript = args.audio, args.transcript
-    if transcript is None:
-        from .frontend import audio_samples
-        from .transcriber import transcribe
+    if transcript is None:  # transcribed here, not in render, to report and keep it
+        from .transcriber import read_and_transcribe
 
-        samples, rate, _ = audio_samples(args.audio)  # read once, for both steps
-        audio = (samples, rate)
-        transcript = transcribe(audio)
-        transcript = replace(transcript, source=f"{transcript.source} of {args.audio}")
+        audio, transcript = read_and_transcribe(args.audio)
     animation = render(
         audio, transcript, model=args.model, seed=args.seed,
         intensity=args.intensity, velocity=args.velocity, fps=args.fps, tier=_tier(args.tier),

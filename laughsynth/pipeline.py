@@ -8,8 +8,6 @@ Each stage returns tracks; this module only wires them.
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 from .body.pd import head_bap_track, torso_from_head, torso_track
 from .bundle import ModelBundle, load_model
 from .timeline import RELEASE_S, Animation, RenderInfo, apply_fade, frame_times, n_frames_for
@@ -85,14 +83,9 @@ def render(
     body = check_choice(body, "body", BODIES)
     bundle: ModelBundle = load_model(model)
     if transcript is None:
-        from .frontend import audio_samples
-        from .transcriber import transcribe
+        from .transcriber import read_and_transcribe
 
-        samples, rate, source = audio_samples(audio)  # read once, for both steps
-        audio = (samples, rate)
-        transcript = transcribe(audio)
-        if source is not None:
-            transcript = replace(transcript, source=f"{transcript.source} of {source}")
+        audio, transcript = read_and_transcribe(audio)
     laugh = analyze_laugh(audio, transcript, fps=fps, normalization=bundle.features, tier=tier,
                           unknown_labels=unknown_labels, extra_labels=extra_labels)
 

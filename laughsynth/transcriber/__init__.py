@@ -16,6 +16,7 @@ from ..lazy import attach
 _LAZY = {
     "transcribe": "transcribe",
     "transcribe_detailed": "transcribe",
+    "read_and_transcribe": "transcribe",
     "Transcription": "transcribe",
     "AUTOMATIC_SOURCE": "transcribe",
     "train_transcriber": "training",

@@ -10,7 +10,7 @@ are made silence (:mod:`~laughsynth.transcriber.laughter`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -116,3 +116,16 @@ def transcribe(audio, *, model=None) -> Transcript:
         Unreadable audio or a broken model directory.
     """
     return transcribe_detailed(audio, model=model).transcript
+
+
+def read_and_transcribe(audio, *, model=None) -> tuple[tuple[np.ndarray, float], Transcript]:
+    """The audio read once, as ``(samples, rate)``, and its transcript named after the file.
+
+    What a render without a transcript needs: it renders from the very samples transcribed, so
+    the file is read once.
+    """
+    samples, rate, source = audio_samples(audio)
+    transcript = transcribe((samples, rate), model=model)
+    if source is not None:
+        transcript = replace(transcript, source=f"{transcript.source} of {source}")
+    return (samples, rate), transcript
