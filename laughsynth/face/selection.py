@@ -205,6 +205,10 @@ class _StepCosts:
         in_use = np.zeros(db.n_segments, dtype=bool)
         in_use[candidates] = True
         used = np.flatnonzero(in_use)
+        # Numbered by class, then duration: a phoneme's candidates (the nearest durations in its
+        # class) then sit close together in the table, so a block's gather reads a few cache
+        # lines per row instead of one per element (the values are the same in any numbering).
+        used = used[np.lexsort((db.durations_s[used], db.class_keys[used]))]
         self.table = None
         if used.size <= self.MAX_TABLE and used.size ** 2 <= candidates.size * candidates.shape[1]:
             # table[f, p] = cost of the join from segment used[p] to segment used[f]

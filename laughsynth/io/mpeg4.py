@@ -54,21 +54,14 @@ def _valid_id_limit(kind: str) -> int:
     return N_FAP if kind == "fap" else N_BAP_DEFINED
 
 
-def format_animation_file(kind: str, name: str, fps: float, ids, values) -> str:
-    """The text of a .fap or .bap file.
+#: Frames formatted at a time when writing (bounds the text held in memory: 4096 frames of every
+#: BAP are about 2.4 MB).
+_WRITE_CHUNK_FRAMES = 4096
 
-    Parameters
-    ----------
-    kind : {"fap", "bap"}
-    name : str
-        Written in the header (white space replaced by ``_``).
-    fps : float
-        Header frame rate (Greta plays 25 whatever it says).
-    ids : sequence of int
-        Parameter ids of the columns of ``values``; all of them are masked in every frame.
-    values : array, shape (n_frames, len(ids))
-        File units (FAPU counts or 1e-5 rad); rounded to the nearest integer.
-    """
+
+def _animation_text_chunks(kind: str, name: str, fps: float, ids, values):
+    """The text of a .fap or .bap file (see :func:`format_animation_file`) in pieces of at most
+    :data:`_WRITE_CHUNK_FRAMES` frames, the header first."""
     n_tokens = _mask_tokens(kind)
     ids = [int(i) for i in ids]
     limit = _valid_id_limit(kind)
@@ -94,17 +87,48 @@ def format_animation_file(kind: str, name: str, fps: float, ids, values) -> str:
     fps_text = f"{fps:g}"
     # the header name must be one printable-ASCII token
     safe_name = re.sub(r"[^!-~]", "_", "_".join(str(name).split())) or "laugh"
-    lines = [f"2.1 {safe_name} {fps_text} {n_frames}"]
-    for k in range(n_frames):
-        lines.append(mask_line)
-        lines.append(" ".join([str(k), *map(str, ints[k].tolist())]))
-    return "\n".join(lines) + "\n"
+    yield f"2.1 {safe_name} {fps_text} {n_frames}\n"
+    # One %-format of many frames at once: a per-value str() and join costs ten times as much.
+    # The mask line holds only 0, 1 and spaces, so it is safe inside the template; %d of an int
+    # is its str().
+    frame_template = mask_line + "\n" + " ".join(["%d"] * (len(ids) + 1)) + "\n"
+    numbered = np.empty((n_frames, len(ids) + 1), dtype=np.int64)
+    numbered[:, 0] = np.arange(n_frames)
+    numbered[:, 1:] = ints
+    for first in range(0, n_frames, _WRITE_CHUNK_FRAMES):
+        chunk = numbered[first:first + _WRITE_CHUNK_FRAMES]
+        yield (frame_template * chunk.shape[0]) % tuple(chunk.ravel().tolist())
+
+
+def format_animation_file(kind: str, name: str, fps: float, ids, values) -> str:
+    """The text of a .fap or .bap file.
+
+    Parameters
+    ----------
+    kind : {"fap", "bap"}
+    name : str
+        Written in the header (white space replaced by ``_``).
+    fps : float
+        Header frame rate (Greta plays 25 whatever it says).
+    ids : sequence of int
+        Parameter ids of the columns of ``values``; all of them are masked in every frame.
+    values : array, shape (n_frames, len(ids))
+        File units (FAPU counts or 1e-5 rad); rounded to the nearest integer.
+    """
+    return "".join(_animation_text_chunks(kind, name, fps, ids, values))
 
 
 def write_animation_file(path, kind: str, name: str, fps: float, ids, values) -> None:
-    """Write a .fap/.bap file (see :func:`format_animation_file`); LF line endings, ASCII."""
-    text = format_animation_file(kind, name, fps, ids, values)
-    check_path(path, "output path").write_bytes(text.encode("ascii"))
+    """Write a .fap/.bap file (see :func:`format_animation_file`); LF line endings, ASCII.
+
+    The text is formatted and written a chunk of frames at a time, so an hour's file is never
+    held in memory whole."""
+    chunks = _animation_text_chunks(kind, name, fps, ids, values)
+    header = next(chunks)  # validates the arguments before the file is created
+    with check_path(path, "output path").open("wb") as out:
+        out.write(header.encode("ascii"))
+        for chunk in chunks:
+            out.write(chunk.encode("ascii"))
 
 
 @dataclass
