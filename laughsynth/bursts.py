@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .arrays import median, percentile
 from .errors import InputError
 from .phonemes import BURST_ONSETS, PHONEME_INDEX, VOCALIC
 from .timeline import time_span
@@ -153,7 +154,7 @@ def burst_rate_hz(transcript: Transcript, max_pause_s: float = DEFAULT_MAX_PAUSE
     ])
     if not intervals.size:
         return None
-    pulses = intervals[intervals <= PAUSE_FACTOR * np.median(intervals)]
+    pulses = intervals[intervals <= PAUSE_FACTOR * median(intervals)]
     return float(1.0 / np.mean(pulses))
 
 
@@ -276,7 +277,7 @@ def estimate_intensity(intensity_db, frame_classes, transcript: Transcript | Non
     if not laughing.any():
         return 0.0
     mean_db = 10.0 * np.log10(np.mean(10.0 ** (level[laughing] / 10.0)))
-    contrast_db = float(np.percentile(level[laughing], 95) - np.percentile(level[finite], 5))
+    contrast_db = percentile(level[laughing], 95) - percentile(level[finite], 5)
     pulses = 0.0
     if transcript is not None:
         bursts = find_bursts(transcript)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .arrays import median
 from .errors import InputError
 from .prosody import INTENSITY_FLOOR_DB, Prosody
 from .validation import check_number
@@ -91,7 +92,7 @@ def contextual_features(
     voiced = prosody.voiced
     semitones = np.zeros(prosody.n_frames)
     if np.any(voiced):
-        median_hz = float(np.median(f0_hz[voiced]))
+        median_hz = median(f0_hz[voiced])
         semitones[voiced] = 12.0 * np.log2(f0_hz[voiced] / median_hz)
 
     floor_db = normalization.energy_floor_db

@@ -6,7 +6,7 @@ Units: FAPs in FAPU counts (a face distance / 1024), head FAPs 48-50 and every B
 
 from __future__ import annotations
 
-from importlib import resources
+from pathlib import Path
 
 #: Tokens on a .fap mask line: FAP ids 1..68, then one trailing token that is always 0.
 FAP_MASK_TOKENS = 69
@@ -19,7 +19,9 @@ N_BAP_DEFINED = 186
 def _load_names() -> tuple[dict[int, str], dict[int, str]]:
     faps: dict[int, str] = {}
     baps: dict[int, str] = {}
-    text = resources.files("laughsynth").joinpath("data/mpeg4_parameters.tsv").read_text("utf-8")
+    # the package's own file (a wheel installs it beside this module); importlib.resources would
+    # add ~10 ms to every process's start for the same bytes
+    text = (Path(__file__).parent / "data" / "mpeg4_parameters.tsv").read_text("utf-8")
     for line in text.splitlines()[1:]:
         kind, ident, name = line.split("\t")
         (faps if kind == "FAP" else baps)[int(ident)] = name

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 
@@ -64,7 +65,7 @@ class Transcript:
         for i, seg in enumerate(segs):
             if seg.phoneme not in PHONEME_INDEX:
                 raise InputError(f"segment {i + 1} has unknown class {seg.phoneme!r}", src or None)
-            if not (np.isfinite(seg.start) and np.isfinite(seg.end)):
+            if not (math.isfinite(seg.start) and math.isfinite(seg.end)):
                 raise InputError(f"segment {i + 1} has a non-finite time", src or None)
             if seg.start < -gap_tolerance_s:
                 raise InputError(

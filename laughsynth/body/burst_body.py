@@ -41,6 +41,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..arrays import sorted_unique
 from ..bursts import DEFAULT_MAX_PAUSE_S, burst_rate_hz, display_gain, laughter_activity
 from ..timeline import Track, frame_times, is_ordered, time_span
 from ..transcript import Transcript
@@ -138,7 +139,7 @@ class BurstBody:
             return pulse, slow
         starts = np.array([change[0] for change in self.changes])
         which = np.searchsorted(starts, times, side="right") - 1
-        for index in np.unique(which[which >= 0]):
+        for index in sorted_unique(which[which >= 0]):
             at, from_p, to_p, from_s, to_s, ramp = self.changes[index]
             sel = which == index
             w = raised_cosine_step((times[sel] - at) / ramp) if ramp > 0 else 1.0

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..arrays import sorted_unique
 from ..errors import InputError
 from ..validation import check_nonnegative, check_number, check_unit_interval
 from .harmonics import (
@@ -215,7 +216,7 @@ def play_pieces(pieces: tuple, carries: list, times: np.ndarray, tau: np.ndarray
             phase = 2 * np.pi * harmonics.frequencies_hz[k] * tau[sel] + harmonics.phases_rad[k]
             out[sel] += amps[:, k] * (np.cos(phase) - rest[k])
 
-    for index in np.unique(which):
+    for index in sorted_unique(which):
         piece = pieces[index]
         sel = which == index
         for part, out, rest in parts:

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..arrays import sorted_unique
 from ..errors import InputError
 
 #: Class key of the pooled model (pseudo-phoneme indices are 1..14).
@@ -200,7 +201,7 @@ class CGMArrays:
             if np.any(arrays[name] != np.round(arrays[name])) or np.any(arrays[name] < 0):
                 raise InputError(f"CGM array {name!r} must hold integers >= 0")
         classes = arrays["classes"].astype(np.int64)
-        if np.unique(classes).size != classes.size:
+        if sorted_unique(classes).size != classes.size:
             raise InputError(f"CGM class keys are not unique: {classes.tolist()}")
         if POOLED_KEY not in classes:
             raise InputError(f"CGM arrays lack the pooled model (class key {POOLED_KEY})")
@@ -284,7 +285,7 @@ class CGMArrays:
             raise InputError(f"y has {y.shape[1]} outputs, the model {self.d_out}")
         residuals = y - self.predict_mean(class_keys, theta)
         result = np.empty(theta.shape[0])
-        for row in np.unique(rows):
+        for row in sorted_unique(rows):
             frames = rows == row
             cholesky = self._cholesky[row]
             whitened = np.linalg.solve(cholesky, residuals[frames].T)

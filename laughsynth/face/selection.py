@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..arrays import sorted_unique
 from ..validation import check_choice, check_integer, check_nonnegative
 from .segments import SegmentDatabase, class_indices, target_durations
 
@@ -130,7 +131,7 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
     together (one row-wise stable sort is the same as one sort per row; the chunks bound the
     memory of the shuffled pools on long inputs).
     """
-    pools = {int(key): db.candidates(int(key)) for key in np.unique(classes)}
+    pools = {int(key): db.candidates(int(key)) for key in sorted_unique(classes)}
     width = max(pool.shape[0] for pool in pools.values())
     if max_candidates is not None:
         width = min(width, max_candidates)
@@ -142,7 +143,7 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
         keys = classes[chunk:chunk + _SORT_CHUNK]
         # drawn in phoneme order, so every phoneme gets the permutation the seeded stream gives it
         permutations = [rng.permutation(pools[int(key)].shape[0]) for key in keys]
-        for key in np.unique(keys):
+        for key in sorted_unique(keys):
             pool = pools[int(key)]
             local = np.flatnonzero(keys == key)
             rows = chunk + local
@@ -211,11 +212,14 @@ class _StepCosts:
         used = used[np.lexsort((db.durations_s[used], db.class_keys[used]))]
         self.table = None
         if used.size <= self.MAX_TABLE and used.size ** 2 <= candidates.size * candidates.shape[1]:
-            # table[f, p] = cost of the join from segment used[p] to segment used[f]
-            distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
-                                  used, used)
-            self.table = np.ascontiguousarray((w_cont * distance).T).reshape(-1)
-            self.n_used = used.size
+            # table[f, p] = cost of the join from segment used[p] to segment used[f], made in
+            # that orientation (the same sums and products as _distances, operands swapped)
+            table = self.start_sq[used][:, None] + self.end_sq[used][None, :]
+            table -= 2.0 * (self.starts32[used] @ self.ends32[used].T)
+            table = np.sqrt(np.maximum(table, 0.0, out=table), out=table)
+            if w_cont != 1.0:
+                table *= w_cont
+            self.table = table
             # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
             position_of = np.zeros(db.n_segments, dtype=np.int32)
             position_of[used] = np.arange(used.size, dtype=np.int32)
@@ -224,9 +228,9 @@ class _StepCosts:
     def block(self, first: int, stop: int) -> np.ndarray:
         """Join costs into targets ``first`` .. ``stop - 1`` from their predecessors."""
         if self.table is not None:
-            rows = self.positions[first:stop].astype(np.int64) * self.n_used
-            index = rows[:, :, None] + self.positions[first - 1:stop - 1, None, :]
-            return np.take(self.table, index)
+            # one broadcast fancy index: no (B, K, K) index array is made
+            positions = self.positions[first - 1:stop].astype(np.int64)
+            return self.table[positions[1:, :, None], positions[:-1, None, :]]
         distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
                               self.candidates[first - 1:stop - 1], self.candidates[first:stop])
         return np.ascontiguousarray((self.w_cont * distance).transpose(0, 2, 1))

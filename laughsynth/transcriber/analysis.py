@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..arrays import percentile
 from ..errors import InputError
 
 #: The transcriber's sample rate, Hz (Greta's, the render's).
@@ -281,7 +282,7 @@ def analyze_frames(samples, sample_rate: int = SAMPLE_RATE, step_s: float = STEP
         mel[first: first + c.size] = 10.0 * np.log10(spectrum @ _MEL_BANK + 1e-12)
     # only frames that can hold sound get a pitch analysis (the dearest step)
     top = float(envelope.max())
-    quiet = min(float(np.percentile(envelope, 5.0)), top - _QUIET_BELOW_TOP_DB)
+    quiet = min(percentile(envelope, 5.0), top - _QUIET_BELOW_TOP_DB)
     audible = ((envelope > max(top - _PITCH_RANGE_DB, INTENSITY_FLOOR_DB + 1e-9))
                & (envelope > quiet + _QUIET_MARGIN_DB))
     periodicity, lags = _periodicity(x, centres, audible)

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..arrays import percentile
 from ..phonemes import VOCALIC
 from .analysis import Frames
 from .decode import RUN_SILENCE_S, runs_of
@@ -144,7 +145,7 @@ def silence_non_laughter(path: np.ndarray, states: tuple[str, ...], frames: Fram
     nucleus = np.array([c in VOCALIC and not inhaled for c, inhaled in classes])[path]
     keep = np.zeros(path.size, dtype=bool)
     level = 10.0 * np.log10(np.sum(10.0 ** (frames.mel_db / 10.0), axis=1))
-    short_sound = level >= np.percentile(level, 5.0) + _SHORT_SOUND_MARGIN_DB
+    short_sound = level >= percentile(level, 5.0) + _SHORT_SOUND_MARGIN_DB
     neighbours = []  # short runs that are laughter if a laugh is next to them
     for first, end in _sound_runs(path, silent, frames.step_s):
         peaks = landmarks.peaks[(landmarks.peaks >= first) & (landmarks.peaks < end)]

@@ -29,6 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..arrays import percentile
+
 #: Percentile of the envelope taken as the noise floor.
 FLOOR_PERCENTILE = 5.0
 #: Sound must stand this far above the floor, dB (the h of a pulse is 8-12 dB below its vowel).
@@ -73,7 +75,7 @@ def noise_floor_db(envelope_db) -> tuple[float, float]:
     """(floor, top) of an envelope in dB (see the module docstring)."""
     envelope = np.asarray(envelope_db, dtype=float)
     top = float(envelope.max())
-    floor = float(np.percentile(envelope, FLOOR_PERCENTILE))
+    floor = percentile(envelope, FLOOR_PERCENTILE)
     return max(floor, top - MAX_RANGE_DB), top
 
 

@@ -45,6 +45,19 @@ def is_integer_time(token: str) -> bool:
     return _INTEGER.fullmatch(token.strip()) is not None
 
 
+def _is_short_digits(token: str) -> bool:
+    # HTK's own times: plain ASCII digits, short enough for an exact int (float(int) is then
+    # float(token), both correctly rounded)
+    return len(token) <= 18 and token.isascii() and token.isdigit()
+
+
+def _time(token: str, number: int, path) -> float:
+    """A time token as a float; the regular expression only for what is not plain digits."""
+    if _is_short_digits(token):
+        return float(int(token))
+    return parse_time(token, f"line {number}", path)
+
+
 def read_lab(
     path,
     *,
@@ -95,12 +108,10 @@ def read_lab(
         rows.append((number, fields[0], fields[1], fields[2]))
         check_count(len(rows), path, "lines")
 
-    values = [
-        (parse_time(a, f"line {n}", path), parse_time(b, f"line {n}", path))
-        for n, a, b, _ in rows
-    ]
+    values = [(_time(a, n, path), _time(b, n, path)) for n, a, b, _ in rows]
     if time_unit == "auto":
-        all_integer = all(is_integer_time(a) and is_integer_time(b) for _, a, b, _ in rows)
+        all_integer = all(_is_short_digits(a) or is_integer_time(a) for _, a, _, _ in rows) \
+            and all(_is_short_digits(b) or is_integer_time(b) for _, _, b, _ in rows)
         largest = max((abs(v) for pair in values for v in pair), default=0.0)
         seconds = not all_integer or largest < HTK_AUTO_SECONDS_BELOW
     else:
