@@ -219,7 +219,8 @@ class _StepCosts:
             table = np.sqrt(np.maximum(table, 0.0, out=table), out=table)
             if w_cont != 1.0:
                 table *= w_cont
-            self.table = table
+            self.table = table.reshape(-1)
+            self.n_used = used.size
             # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
             position_of = np.zeros(db.n_segments, dtype=np.int32)
             position_of[used] = np.arange(used.size, dtype=np.int32)
@@ -228,9 +229,11 @@ class _StepCosts:
     def block(self, first: int, stop: int) -> np.ndarray:
         """Join costs into targets ``first`` .. ``stop - 1`` from their predecessors."""
         if self.table is not None:
-            # one broadcast fancy index: no (B, K, K) index array is made
+            # one flat take with an int64 index (faster than a 2-D fancy index, which checks and
+            # converts both index arrays per element)
             positions = self.positions[first - 1:stop].astype(np.int64)
-            return self.table[positions[1:, :, None], positions[:-1, None, :]]
+            index = (positions[1:] * self.n_used)[:, :, None] + positions[:-1, None, :]
+            return np.take(self.table, index)
         distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
                               self.candidates[first - 1:stop - 1], self.candidates[first:stop])
         return np.ascontiguousarray((self.w_cont * distance).transpose(0, 2, 1))

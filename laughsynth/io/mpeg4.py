@@ -88,16 +88,18 @@ def _animation_text_chunks(kind: str, name: str, fps: float, ids, values):
     # the header name must be one printable-ASCII token
     safe_name = re.sub(r"[^!-~]", "_", "_".join(str(name).split())) or "laugh"
     yield f"2.1 {safe_name} {fps_text} {n_frames}\n"
-    # One %-format of many frames at once: a per-value str() and join costs ten times as much.
-    # The mask line holds only 0, 1 and spaces, so it is safe inside the template; %d of an int
-    # is its str().
-    frame_template = mask_line + "\n" + " ".join(["%d"] * (len(ids) + 1)) + "\n"
+    # One %-format of a chunk's value lines (%d of an int is its str(); a per-value str() and
+    # join costs three times as much), then every newline becomes one followed by the mask line:
+    # the mask kept out of the format's template, which would otherwise scan it frame by frame.
+    value_template = " ".join(["%d"] * (len(ids) + 1)) + "\n"
+    before_values = "\n" + mask_line + "\n"
     numbered = np.empty((n_frames, len(ids) + 1), dtype=np.int64)
     numbered[:, 0] = np.arange(n_frames)
     numbered[:, 1:] = ints
     for first in range(0, n_frames, _WRITE_CHUNK_FRAMES):
         chunk = numbered[first:first + _WRITE_CHUNK_FRAMES]
-        yield (frame_template * chunk.shape[0]) % tuple(chunk.ravel().tolist())
+        values_text = (value_template * chunk.shape[0]) % tuple(chunk.ravel().tolist())
+        yield mask_line + "\n" + values_text[:-1].replace("\n", before_values) + "\n"
 
 
 def format_animation_file(kind: str, name: str, fps: float, ids, values) -> str:
