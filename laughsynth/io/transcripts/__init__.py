@@ -30,6 +30,7 @@ Silence never carries airflow: ``sil`` segments always have ``inhaled=False``.
 from __future__ import annotations
 
 from ...errors import InputError
+from ...lazy import attach
 from ...transcript import Transcript
 from ...validation import check_choice
 from ._records import (
@@ -38,10 +39,14 @@ from ._records import (
     MAX_TRANSCRIPT_BYTES,
     transcript_path,
 )
-from .audacity import read_audacity
-from .json_format import read_json, write_json
 from .lab import HTK_UNITS_PER_SECOND, TIME_UNITS, read_lab, write_lab
-from .textgrid import read_textgrid, write_textgrid
+
+# the other formats load when first used: a render from a .lab does not pay for the TextGrid
+# parser's import
+__getattr__, __dir__ = attach(__name__, {
+    "read_audacity": "audacity", "read_json": "json_format", "write_json": "json_format",
+    "read_textgrid": "textgrid", "write_textgrid": "textgrid",
+})
 
 __all__ = [
     "read_transcript",
@@ -104,10 +109,16 @@ def read_transcript(
     if suffix == ".lab":
         return read_lab(path, time_unit=time_unit, **label_options)
     if suffix == ".textgrid":
+        from .textgrid import read_textgrid
+
         return read_textgrid(path, tier=tier, airflow_tier=airflow_tier, **label_options)
     if suffix == ".txt":
+        from .audacity import read_audacity
+
         return read_audacity(path, **label_options)
     if suffix == ".json":
+        from .json_format import read_json
+
         return read_json(path, **label_options)
     raise InputError(
         f"unknown transcript format {suffix or '(no suffix)'!r}: expected .lab (HTK), "
