@@ -5,7 +5,8 @@ pitch and intensity measured, its motion put on the model's frame grid), in a po
 ``workers`` processes, and returns them in name order: the arithmetic of each laugh is the same
 in any process, so the bundle trained on them is byte-identical whatever the worker count.
 Each process's BLAS runs one thread (threadpoolctl): two laughs on two cores, not two cores
-fighting over one small solve.
+fighting over one small solve. The processes are a :class:`WorkerPool`, which training keeps
+open after the analysis for its held-out evaluation (one process start for both).
 
 :class:`ProsodyCache` keeps each laugh's prosody in ``DIR/<key>.npz`` (no pickle), the key a
 SHA-256 over the audio file's bytes and every analysis setting, so a retraining on the same
@@ -219,7 +220,7 @@ def _pin_worker() -> None:
 
 def analyse_corpus(corpus_dir, *, fps: float, tier=None, unknown_labels: str = "error",
                    normalization=None, workers: int | None = None, cache_dir=None,
-                   progress: bool = True, marker_motion=None):
+                   progress: bool = True, marker_motion=None, pool: WorkerPool | None = None):
     """Every laugh of a corpus read and analysed, in name order.
 
     Parameters
@@ -238,6 +239,9 @@ def analyse_corpus(corpus_dir, *, fps: float, tier=None, unknown_labels: str = "
     marker_motion : callable, optional
         Retargets a laugh's marker capture (see :func:`laughsynth.io.corpus.load_corpus`); a
         module-level function, so that the worker processes can import it.
+    pool : WorkerPool, optional
+        The processes to analyse in (``workers`` is then ignored); default: a pool of
+        ``workers`` opened and closed here.
 
     Returns
     -------
@@ -253,13 +257,16 @@ def analyse_corpus(corpus_dir, *, fps: float, tier=None, unknown_labels: str = "
     """
     from .io.corpus import corpus_files, no_usable_laugh
 
-    workers = check_integer(workers if workers is not None else os.cpu_count() or 1,
-                            "workers", low=1, high=1024)
+    if pool is None:
+        with WorkerPool(workers) as own:
+            return analyse_corpus(corpus_dir, fps=fps, tier=tier, unknown_labels=unknown_labels,
+                                  normalization=normalization, cache_dir=cache_dir,
+                                  progress=progress, marker_motion=marker_motion, pool=own)
     cache = None if cache_dir is None else ProsodyCache(check_path(cache_dir, "cache folder"))
     root, laughs = corpus_files(corpus_dir)
     tasks = [_Task(name, tuple(files), fps, tier, unknown_labels, normalization, cache,
                    marker_motion) for name, files in laughs]
-    results = _run(tasks, min(workers, max(1, len(tasks))), progress)
+    results = _run(tasks, pool, progress)
     analysed, skipped, notes = [], [], []
     for result in results:
         if result[0] == "ok":
@@ -272,28 +279,86 @@ def analyse_corpus(corpus_dir, *, fps: float, tier=None, unknown_labels: str = "
     return root, analysed, skipped, notes
 
 
-def _run(tasks, workers: int, progress: bool) -> list:
+def _run(tasks, pool: WorkerPool, progress: bool) -> list:
     from tqdm import tqdm
 
     bar = tqdm(total=len(tasks), desc="analysing laughs", unit="laugh", disable=not progress)
     with bar:
-        if workers == 1:
-            out = []
-            with single_threaded_blas():
-                for task in tasks:
-                    out.append(_analyse(task))
-                    bar.update(1)
-            return out
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+        out = []
+        chunk = max(1, min(16, len(tasks) // (4 * pool.workers)))
+        for result in pool.map(_analyse, tasks, chunk):
+            out.append(result)
+            bar.update(1)
+        return out
 
-        # spawn, not fork: a fork of a process holding threads (tqdm's, BLAS pools) can hang
-        context = multiprocessing.get_context("spawn")
-        chunk = max(1, min(16, len(tasks) // (4 * workers)))
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context,
-                                 initializer=_pin_worker) as pool:
-            out = []
-            for result in pool.map(_analyse, tasks, chunksize=chunk):
-                out.append(result)
-                bar.update(1)
-            return out
+
+class _Done:
+    """A result computed in this process, when asked for (the in-process pool's future)."""
+
+    def __init__(self, fn, args):
+        self._call = (fn, args)
+
+    def result(self):
+        fn, args = self._call
+        with single_threaded_blas():
+            return fn(*args)
+
+
+class WorkerPool:
+    """``workers`` processes (spawned on the first task, never more than its first tasks need),
+    each with one BLAS thread; with one worker, everything runs in this process.
+
+    A context manager: the processes end with the ``with`` block. :meth:`map` gives the results
+    in the order of the tasks; :meth:`submit` returns something whose ``result()`` is the call's
+    value (computed then, in this process, with one worker). ``fn`` must be a module-level
+    function (it crosses to the processes by name).
+    """
+
+    def __init__(self, workers: int | None = None):
+        self.workers = check_integer(workers if workers is not None else os.cpu_count() or 1,
+                                     "workers", low=1, high=1024)
+        self._executor = None
+
+    def __enter__(self) -> WorkerPool:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
+
+    def _processes(self, n_tasks: int):
+        """The process pool, opened with at most ``n_tasks`` processes; None: this process."""
+        if self._executor is None:
+            count = min(self.workers, max(1, n_tasks))
+            if count == 1 and self.workers == 1:
+                return None
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            # spawn, not fork: a fork of a process holding threads (tqdm's, BLAS pools) can hang
+            context = multiprocessing.get_context("spawn")
+            self._executor = ProcessPoolExecutor(max_workers=count, mp_context=context,
+                                                 initializer=_pin_worker)
+        return self._executor
+
+    def map(self, fn, tasks, chunksize: int = 1):
+        """``fn(task)`` for every task, in order (an iterator)."""
+        tasks = list(tasks)
+        executor = self._processes(len(tasks)) if self.workers > 1 and len(tasks) > 1 else None
+        if executor is None:
+            return self._serial(fn, tasks)
+        return executor.map(fn, tasks, chunksize=chunksize)
+
+    @staticmethod
+    def _serial(fn, tasks):
+        with single_threaded_blas():
+            for task in tasks:
+                yield fn(task)
+
+    def submit(self, fn, *args):
+        """``fn(*args)`` in a process of the pool, or in this process when asked for."""
+        executor = self._processes(self.workers) if self.workers > 1 else None
+        if executor is None:
+            return _Done(fn, args)
+        return executor.submit(fn, *args)

@@ -38,7 +38,12 @@ from . import __version__
 from .bundle import ModelBundle, Provenance, UnitSelectionOptions
 from .parameters import BROW_FAPS, CHEEK_FAPS, EYELID_FAPS, HEAD_FAPS, LIP_JAW_FAPS, UPPER_FACE_FAPS
 from .phonemes import PHONEMES
-from .train_workers import COVERAGE_GROUPS, analyse_corpus, single_threaded_blas
+from .train_workers import (
+    COVERAGE_GROUPS,
+    WorkerPool,
+    analyse_corpus,
+    single_threaded_blas,
+)
 from .validation import check_fps, check_number, check_path, check_seed
 
 LIP_GROUPS: dict[str, tuple[int, ...]] = {
@@ -249,44 +254,75 @@ def _evaluate_lips(train, test, report: TrainReport) -> None:
     report.lips_rmse = {g: (cgm_rmse[g], base_rmse[g]) for g in LIP_GROUPS}
 
 
-def _evaluate_upper(train, test, fps, seed, unit_options, plan: _FacePlan,
-                    report: TrainReport) -> None:
-    """Unit selection (the bundle's options) against random same-class segments, held out."""
-    from .face.concatenation import concatenate_units
-    from .face.selection import random_same_class_units, select_units
+def _evaluate_upper(train, test, fps, seed, unit_options, plan: _FacePlan, pool):
+    """Unit selection (the bundle's options) against random same-class segments, held out.
+
+    Started in ``pool`` (:class:`~laughsynth.train_workers.WorkerPool`), a share of the held-out
+    laughs per task; returns a function that waits for it and writes the figures into a
+    report. The random segments are drawn here, in the order of the laughs, from one generator;
+    each laugh's selection starts from ``seed`` wherever it runs: the figures are those of one
+    loop over the laughs in this process.
+    """
+    from .face.selection import random_same_class_units
 
     param_ids = plan.upper_ids
     cols = _upper_columns(param_ids)
     groups = {_UPPER_ROW[g]: UPPER_GROUPS[_UPPER_ROW[g]] for g in plan.upper_groups}
     database = _upper_database(train, fps, param_ids)
     rng = np.random.default_rng(seed)
-    chosen_rows, random_rows, truth_rows, joins = [], [], [], [[], []]
-    weights = {"duration_weight": unit_options.duration_weight,
-               "continuity_weight": unit_options.continuity_weight,
-               "max_candidates": unit_options.max_candidates}
+    jobs = []
     for d in test:
         keys = [s.phoneme for s in d.transcript.segments]
         durations = [s.duration for s in d.transcript.segments]
-        n = d.upper.shape[0]
-        picks = {
-            0: select_units(database, keys, durations, method=unit_options.method, seed=seed,
-                            **weights),
-            1: random_same_class_units(database, keys, rng),
-        }
-        for which, chosen in picks.items():
-            motion = concatenate_units(database, chosen, durations, fps, n_frames=n,
-                                       join_s=unit_options.join_s)
-            (chosen_rows if which == 0 else random_rows).append(motion)
+        jobs.append((keys, durations, d.upper.shape[0], random_same_class_units(database, keys,
+                                                                                rng)))
+    # interleaved shares: laughs of every length in each (a corpus's names may follow length)
+    n_parts = min(len(jobs), 2 * pool.workers if pool.workers > 1 else 1)
+    parts = [pool.submit(_held_out_motion, database, fps, seed, unit_options, jobs[k::n_parts])
+             for k in range(n_parts)]
+
+    def finish(report: TrainReport) -> None:
+        done = [part.result() for part in parts]
+        motions = [done[k % n_parts][k // n_parts] for k in range(len(jobs))]
+        chosen_rows = [chosen for chosen, _random, _joins in motions]
+        random_rows = [random for _chosen, random, _joins in motions]
+        joins = [[], []]
+        for _chosen, _random, laugh_joins in motions:
+            joins[0].extend(laugh_joins[0])
+            joins[1].extend(laugh_joins[1])
+        truth = np.vstack([d.upper[:, cols] for d in test])
+        sel = _rmse_by_group(truth, np.vstack(chosen_rows), param_ids, groups)
+        rnd = _rmse_by_group(truth, np.vstack(random_rows), param_ids, groups)
+        report.upper_rmse = {g: (sel[g], rnd[g]) for g in groups}
+        report.continuity = (float(np.mean(joins[0])) if joins[0] else float("nan"),
+                             float(np.mean(joins[1])) if joins[1] else float("nan"))
+
+    return finish
+
+
+def _held_out_motion(database, fps, seed, unit_options, jobs) -> list:
+    """Per held-out laugh ``(keys, durations, n_frames, random picks)``: the motion unit
+    selection gives, the motion of the random picks, and the join lengths of each (a worker's
+    task of :func:`_evaluate_upper`)."""
+    from .face.concatenation import concatenate_units
+    from .face.selection import select_units
+
+    weights = {"duration_weight": unit_options.duration_weight,
+               "continuity_weight": unit_options.continuity_weight,
+               "max_candidates": unit_options.max_candidates}
+    out = []
+    for keys, durations, n, random_picks in jobs:
+        picks = (select_units(database, keys, durations, method=unit_options.method, seed=seed,
+                              **weights), random_picks)
+        motions, joins = [], ([], [])
+        for which, chosen in enumerate(picks):
+            motions.append(concatenate_units(database, chosen, durations, fps, n_frames=n,
+                                             join_s=unit_options.join_s))
             if len(chosen) > 1:
                 steps = database.end_frames[chosen[:-1]] - database.start_frames[chosen[1:]]
                 joins[which].extend(np.linalg.norm(steps, axis=1).tolist())
-        truth_rows.append(d.upper[:, cols])
-    truth = np.vstack(truth_rows)
-    sel = _rmse_by_group(truth, np.vstack(chosen_rows), param_ids, groups)
-    rnd = _rmse_by_group(truth, np.vstack(random_rows), param_ids, groups)
-    report.upper_rmse = {g: (sel[g], rnd[g]) for g in groups}
-    report.continuity = (float(np.mean(joins[0])) if joins[0] else float("nan"),
-                         float(np.mean(joins[1])) if joins[1] else float("nan"))
+        out.append((motions[0], motions[1], joins))
+    return out
 
 
 def _corpus_digest(corpus) -> str:
@@ -358,24 +394,34 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
     check_replaceable(output)  # before any work: never train for minutes, then refuse
     base, rhythm_source = _rhythm_base(base_model, output)
     normalization = FeatureNormalization()
-    _root, analysed, skipped, corpus_notes = analyse_corpus(
-        corpus_dir, fps=fps, tier=tier, unknown_labels=unknown_labels,
-        normalization=normalization, workers=workers, cache_dir=cache_dir, progress=progress,
-        marker_motion=corpus_marker_motion)  # captures retargeted on the fly
-    laughs = [data for _name, data, _files in analysed]
-    plan = _plan_faces(laughs)
-    report = TrainReport(len(laughs), skipped, _class_frames(laughs), [],
-                         coverage={g: sum(d.covers(g) for d in laughs) for g in COVERAGE_GROUPS},
-                         notes=list(corpus_notes) + list(plan.notes), rhythm_source=rhythm_source)
-    unit_options = UnitSelectionOptions()
-    with single_threaded_blas():  # small solves: a BLAS thread pool only adds its overhead
-        _held_out_report(laughs, plan, fps, seed, held_out_fraction, unit_options, report)
-        lips = _fit_lips([laughs[i] for i in plan.lips]) if plan.lips else None
+    # one pool for the analysis and the held-out evaluation: the processes start once
+    with WorkerPool(workers) as pool:
+        _root, analysed, skipped, corpus_notes = analyse_corpus(
+            corpus_dir, fps=fps, tier=tier, unknown_labels=unknown_labels,
+            normalization=normalization, cache_dir=cache_dir, progress=progress,
+            marker_motion=corpus_marker_motion, pool=pool)  # captures retargeted on the fly
+        laughs = [data for _name, data, _files in analysed]
+        plan = _plan_faces(laughs)
+        report = TrainReport(len(laughs), skipped, _class_frames(laughs), [],
+                             coverage={g: sum(d.covers(g) for d in laughs)
+                                       for g in COVERAGE_GROUPS},
+                             notes=list(corpus_notes) + list(plan.notes),
+                             rhythm_source=rhythm_source)
+        unit_options = UnitSelectionOptions()
+        with single_threaded_blas():  # small solves: a BLAS thread pool only adds its overhead
+            # the upper face's evaluation runs in the pool while this process fits the rest
+            finish = _held_out_report(laughs, plan, fps, seed, held_out_fraction, unit_options,
+                                      report, pool)
+            lips = _fit_lips([laughs[i] for i in plan.lips]) if plan.lips else None
+            upper_face = (_upper_database([laughs[i] for i in plan.upper], fps, plan.upper_ids)
+                          if plan.upper else None)
+            corpus_sha256 = _files_digest([(name, files) for name, _data, files in analysed])
+            finish()
 
     provenance = Provenance(
         description=description or f"face models trained on corpus '{Path(corpus_dir).name}'",
         corpus=Path(corpus_dir).name,
-        corpus_sha256=_files_digest([(name, files) for name, _data, files in analysed]),
+        corpus_sha256=corpus_sha256,
         n_laughs=len(laughs), skipped=tuple(skipped), seed=seed,
         held_out=tuple(report.held_out), held_out_report=_report_record(report),
         laughsynth_version=__version__,
@@ -384,9 +430,7 @@ def train(corpus_dir, output_dir, *, seed: int = 0, held_out_fraction: float = 0
     bundle = ModelBundle(
         fps=fps, features=normalization, unit_selection=unit_options, rhythm=base.rhythm,
         body=base.body, episodes=base.episodes, provenance=provenance,
-        lips=lips,
-        upper_face=(_upper_database([laughs[i] for i in plan.upper], fps, plan.upper_ids)
-                    if plan.upper else None),
+        lips=lips, upper_face=upper_face,
     )
     report.output = write_bundle(bundle, output)
     return report
@@ -413,26 +457,41 @@ def _class_frames(laughs) -> dict:
     return counts
 
 
-def _held_out_report(laughs, plan, fps, seed, fraction, unit_options, report) -> None:
-    """Fit on all but a held-out share of whole laughs and measure on the rest (in ``report``)."""
-    if len(laughs) < 2 or fraction <= 0:
-        return
-    n_test = max(1, int(round(fraction * len(laughs))))
-    order = np.random.default_rng(seed).permutation(len(laughs))
-    test_idx = set(order[:n_test].tolist())
-    report.held_out = [laughs[i].name for i in sorted(test_idx)]
-    for component, members in (("lips/jaw", plan.lips), ("upper face", plan.upper)):
-        if not members:
-            continue
-        test = [laughs[i] for i in members if i in test_idx]
-        train_set = [laughs[i] for i in members if i not in test_idx]
-        if not test or not train_set:
-            report.notes.append(f"{component}: not evaluated (the held-out split leaves no "
-                                f"{'held-out' if not test else 'training'} laugh covering it)")
-        elif component == "lips/jaw":
-            _evaluate_lips(train_set, test, report)
-        else:
-            _evaluate_upper(train_set, test, fps, seed, unit_options, plan, report)
+def _held_out_report(laughs, plan, fps, seed, fraction, unit_options, report, pool):
+    """Fit on all but a held-out share of whole laughs and measure on the rest (in ``report``).
+
+    The lips/jaw figures are measured here; the upper face's are started in ``pool``. Returns
+    the function that waits for them and writes them into ``report``.
+    """
+    finish_upper = None
+    if len(laughs) >= 2 and fraction > 0:
+        n_test = max(1, int(round(fraction * len(laughs))))
+        order = np.random.default_rng(seed).permutation(len(laughs))
+        test_idx = set(order[:n_test].tolist())
+        report.held_out = [laughs[i].name for i in sorted(test_idx)]
+        split = {}
+        for component, members in (("lips/jaw", plan.lips), ("upper face", plan.upper)):
+            if not members:
+                continue
+            test = [laughs[i] for i in members if i in test_idx]
+            train_set = [laughs[i] for i in members if i not in test_idx]
+            if not test or not train_set:
+                report.notes.append(f"{component}: not evaluated (the held-out split leaves no "
+                                    f"{'held-out' if not test else 'training'} laugh covering "
+                                    "it)")
+            else:
+                split[component] = (train_set, test)
+        if "upper face" in split:  # first: the pool works on it while the lips are measured
+            finish_upper = _evaluate_upper(*split["upper face"], fps, seed, unit_options, plan,
+                                           pool)
+        if "lips/jaw" in split:
+            _evaluate_lips(*split["lips/jaw"], report)
+
+    def finish() -> None:
+        if finish_upper is not None:
+            finish_upper(report)
+
+    return finish
 
 
 def _report_record(report: TrainReport) -> dict:

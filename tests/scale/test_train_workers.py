@@ -15,7 +15,7 @@ pytest.importorskip("sklearn")
 import laughsynth.prosody as prosody_module  # noqa: E402
 from laughsynth.prosody import Prosody  # noqa: E402
 from laughsynth.synthetic.corpus import make_bootstrap_corpus  # noqa: E402
-from laughsynth.train_workers import ProsodyCache  # noqa: E402
+from laughsynth.train_workers import ProsodyCache, WorkerPool  # noqa: E402
 from laughsynth.training import train  # noqa: E402
 
 
@@ -38,9 +38,14 @@ def _bundle_digest(folder: Path) -> str:
 @pytest.mark.slow
 def test_the_bundle_is_byte_identical_whatever_the_workers_and_the_cache(corpus, tmp_path,
                                                                          monkeypatch):
-    one = train(corpus, tmp_path / "one", workers=1, progress=False).output
-    two = train(corpus, tmp_path / "two", workers=2, progress=False).output
+    report_one = train(corpus, tmp_path / "one", workers=1, progress=False)
+    report_two = train(corpus, tmp_path / "two", workers=2, progress=False)
+    one, two = report_one.output, report_two.output
     assert _bundle_digest(one) == _bundle_digest(two)
+    # the held-out evaluation runs in the pool: its figures are exactly those of one process
+    assert report_one.upper_rmse and report_one.upper_rmse == report_two.upper_rmse
+    assert report_one.continuity == report_two.continuity
+    assert report_one.lips_rmse == report_two.lips_rmse
     cache = tmp_path / "cache"
     cold = train(corpus, tmp_path / "cold", workers=2, cache_dir=cache, progress=False).output
     assert len(list(cache.glob("*.npz"))) == 6  # one entry per laugh's audio
@@ -85,3 +90,32 @@ def test_the_cache_gives_back_what_was_stored_and_nothing_it_cannot_trust(tmp_pa
              intensity_db=np.zeros(1), envelope_db=np.zeros(1), envelope_step_s=0.01,
              duration_s=1.0)
     assert cache.load("nan") is None
+
+
+def _square(x):
+    return x * x
+
+
+def _pid_and_square(x):
+    import os
+
+    return os.getpid(), x * x
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_the_pool_gives_results_in_task_order_and_keeps_its_processes(workers):
+    import os
+
+    with WorkerPool(workers) as pool:
+        assert list(pool.map(_square, range(7), 2)) == [x * x for x in range(7)]
+        first = [pool.submit(_pid_and_square, x) for x in range(4)]
+        got = [f.result() for f in first]
+        assert [square for _pid, square in got] == [0, 1, 4, 9]
+        pids = {pid for pid, _square in got}
+        if workers == 1:
+            assert pids == {os.getpid()}  # one worker: this process, no pool
+        else:
+            assert os.getpid() not in pids and len(pids) <= 2
+            # the processes of the analysis serve the evaluation too: no new start
+            assert {pid for pid, _ in pool.map(_pid_and_square, range(6))} <= \
+                set(pool._executor._processes)
