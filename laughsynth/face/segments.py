@@ -234,6 +234,13 @@ class SegmentDatabase:
     def _candidate_cache(self) -> dict:
         return {}
 
+    @cached_property
+    def selection_cache(self) -> dict:
+        """Arrays derived from the database that unit selection keeps between searches (the
+        table of join distances, :mod:`laughsynth.face.selection`); empty until a search fills
+        it."""
+        return {}
+
     # -- building -------------------------------------------------------------------------------
     @classmethod
     def from_recordings(

@@ -188,7 +188,10 @@ class _StepCosts:
     once and each block is gathered from that table (the 3600 targets x 100 x 100 candidates of
     100 laughs share the shipped model's 1462 segments: a table of 2.1 million distances against
     36 million in the blocks); otherwise each block is one batched matrix product. Both compute
-    every distance with the same float32 operations from the same operands.
+    every distance with the same float32 operations from the same operands. When most of the
+    database is in use, the table holds all of its segments and is kept in the database's
+    :attr:`~laughsynth.face.segments.SegmentDatabase.selection_cache` for the next search (a
+    process that renders many laughs with one model makes it once).
     """
 
     #: Largest table of distances (segments in use) kept: 4096^2 float32 = 64 MiB.
@@ -201,30 +204,44 @@ class _StepCosts:
         self.end_sq = np.einsum("ij,ij->i", self.ends32, self.ends32)
         self.start_sq = np.einsum("ij,ij->i", self.starts32, self.starts32)
         self.candidates = candidates
-        # the segments in use and each candidate's position among them, without sorting the
-        # T x K candidates (np.unique would cost more than the table)
+        # the segments in use, without sorting the T x K candidates (np.unique would cost more
+        # than the table)
         in_use = np.zeros(db.n_segments, dtype=bool)
         in_use[candidates] = True
         used = np.flatnonzero(in_use)
+        self.table = None
+        if used.size > self.MAX_TABLE or used.size ** 2 > candidates.size * candidates.shape[1]:
+            return  # the blocks' own products cost less than a table
+        cache = getattr(db, "selection_cache", None)
+        kept = None if cache is None else cache.get("join table")
+        if kept is None and cache is not None and db.n_segments <= self.MAX_TABLE \
+                and db.n_segments ** 2 <= 2 * used.size ** 2:
+            # most segments are in use: the table of all of them, kept with the database, serves
+            # this search and every later one
+            kept = self._table(db, np.arange(db.n_segments))
+            kept[0].flags.writeable = False  # shared by every later search
+            cache["join table"] = kept
+        table, position_of, n_table = kept if kept is not None else self._table(db, used)
+        self.table = table if w_cont == 1.0 else table * w_cont
+        self.n_used = n_table
+        self.positions = position_of[candidates]
+
+    def _table(self, db, segments) -> tuple[np.ndarray, np.ndarray, int]:
+        """The unweighted join distances between ``segments``: (flat table, each segment's
+        position in it, int32, and the table's side)."""
         # Numbered by class, then duration: a phoneme's candidates (the nearest durations in its
         # class) then sit close together in the table, so a block's gather reads a few cache
         # lines per row instead of one per element (the values are the same in any numbering).
-        used = used[np.lexsort((db.durations_s[used], db.class_keys[used]))]
-        self.table = None
-        if used.size <= self.MAX_TABLE and used.size ** 2 <= candidates.size * candidates.shape[1]:
-            # table[f, p] = cost of the join from segment used[p] to segment used[f], made in
-            # that orientation (the same sums and products as _distances, operands swapped)
-            table = self.start_sq[used][:, None] + self.end_sq[used][None, :]
-            table -= 2.0 * (self.starts32[used] @ self.ends32[used].T)
-            table = np.sqrt(np.maximum(table, 0.0, out=table), out=table)
-            if w_cont != 1.0:
-                table *= w_cont
-            self.table = table.reshape(-1)
-            self.n_used = used.size
-            # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
-            position_of = np.zeros(db.n_segments, dtype=np.int32)
-            position_of[used] = np.arange(used.size, dtype=np.int32)
-            self.positions = position_of[candidates]
+        segments = segments[np.lexsort((db.durations_s[segments], db.class_keys[segments]))]
+        # table[f, p] = distance of the join from segment segments[p] to segments[f], made in
+        # that orientation (the same sums and products as _distances, operands swapped)
+        table = self.start_sq[segments][:, None] + self.end_sq[segments][None, :]
+        table -= 2.0 * (self.starts32[segments] @ self.ends32[segments].T)
+        table = np.sqrt(np.maximum(table, 0.0, out=table), out=table)
+        # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
+        position_of = np.zeros(db.n_segments, dtype=np.int32)
+        position_of[segments] = np.arange(segments.size, dtype=np.int32)
+        return table.reshape(-1), position_of, segments.size
 
     def block(self, first: int, stop: int) -> np.ndarray:
         """Join costs into targets ``first`` .. ``stop - 1`` from their predecessors."""
