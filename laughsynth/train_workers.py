@@ -171,35 +171,44 @@ def _analyse(task: _Task):
     reason)."""
     import warnings
 
-    from .io.corpus import load_laugh
+    from .io.corpus import load_laugh_and_audio
 
     try:
-        recording, notes = load_laugh(task.name, list(task.files), tier=task.tier,
-                                      unknown_labels=task.unknown_labels,
-                                      marker_motion=task.marker_motion)
+        recording, notes, audio = load_laugh_and_audio(task.name, list(task.files),
+                                                       tier=task.tier,
+                                                       unknown_labels=task.unknown_labels,
+                                                       marker_motion=task.marker_motion)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # clipping and transcript fitting: said at render
-            data = laugh_data(recording, task.fps, _measure(task, recording))
+            data = laugh_data(recording, task.fps, _measure(task, recording, audio))
     except InputError as exc:
         return ("skipped", task.name, str(exc))
     return ("ok", task.name, data, notes, tuple(recording.files))
 
 
-def _measure(task: _Task, recording):
-    """The laugh's :class:`~laughsynth.frontend.Laugh`, its prosody from the cache if there."""
-    from .frontend import analyze_laugh, laugh_from_prosody
+def _measure(task: _Task, recording, audio=None):
+    """The laugh's :class:`~laughsynth.frontend.Laugh`, its prosody from the cache if there.
 
-    if task.cache is None:
-        return analyze_laugh(recording.audio_path, recording.transcript, fps=task.fps,
-                             normalization=task.normalization)
-    key = ProsodyCache.key(recording.audio_path, task.fps)
-    found = task.cache.load(key)
-    if found is not None:
-        return laugh_from_prosody(found[0], found[1], recording.transcript,
-                                  normalization=task.normalization)
-    laugh = analyze_laugh(recording.audio_path, recording.transcript, fps=task.fps,
+    ``audio``: the file's samples and rate as the corpus reader decoded them; at the analysis
+    rate (16 kHz) they are what the analysis would read from the file, and it takes them
+    instead of decoding the file a second time (at another rate it reads the file, resampling
+    as it reads).
+    """
+    from .frontend import analyze_laugh, laugh_from_prosody
+    from .io.audio import GRETA_SAMPLE_RATE
+
+    if task.cache is not None:
+        key = ProsodyCache.key(recording.audio_path, task.fps)
+        found = task.cache.load(key)
+        if found is not None:
+            return laugh_from_prosody(found[0], found[1], recording.transcript,
+                                      normalization=task.normalization)
+    source = audio if audio is not None and audio[1] == GRETA_SAMPLE_RATE \
+        else recording.audio_path
+    laugh = analyze_laugh(source, recording.transcript, fps=task.fps,
                           normalization=task.normalization)
-    task.cache.store(key, laugh.prosody, laugh.duration_s)
+    if task.cache is not None:
+        task.cache.store(key, laugh.prosody, laugh.duration_s)
     return laugh
 
 

@@ -193,8 +193,11 @@ def _laugh_files(files: list[Path], name: str, notes: list[str]):
 
 
 def _load_laugh(name: str, files: list[Path], tier, unknown_labels: str, notes: list[str],
-                marker_motion=None) -> Recording:
-    """One laugh, every file read and checked; InputError (one line) for the first problem."""
+                marker_motion=None, audio_out: list | None = None) -> Recording:
+    """One laugh, every file read and checked; InputError (one line) for the first problem.
+
+    ``audio_out``, when given, receives the decoded audio, ``(samples, sample_rate)`` as
+    :func:`~laughsynth.io.audio.load_audio` gives them, once the laugh is kept."""
     from .audio import load_audio
     from .mpeg4 import read_bap, read_fap
     from .transcripts import read_transcript
@@ -205,7 +208,8 @@ def _load_laugh(name: str, files: list[Path], tier, unknown_labels: str, notes: 
         warnings.simplefilter("ignore")  # clipping and transcript fitting: said at render time
         samples, rate = load_audio(audio)
         duration = samples.size / rate
-        del samples
+        if audio_out is None:
+            del samples
         script = read_transcript(script_path, tier=tier, unknown=unknown_labels)
         script = script.fit_to_duration(duration)
     other_paths: list[Path] = []
@@ -231,6 +235,8 @@ def _load_laugh(name: str, files: list[Path], tier, unknown_labels: str, notes: 
         if abs(bap_adjusted_s) * bap.fps > 1 + 1e-9:
             laugh_notes.append(_adjustment_note(name, bap_path, bap_s, duration, bap_adjusted_s))
     notes += laugh_notes  # only for a laugh that is kept
+    if audio_out is not None:
+        audio_out.append((samples, rate))
     return Recording(name, audio, script, fap, bap, duration, script_path, fap_path, bap_path,
                      motion_adjusted_s=adjusted_s, other_paths=tuple(other_paths))
 
@@ -309,6 +315,17 @@ def load_laugh(name: str, files: list[Path], *, tier=None, unknown_labels: str =
     InputError (one line) for its first problem."""
     notes: list[str] = []
     return _load_laugh(name, files, tier, unknown_labels, notes, marker_motion), notes
+
+
+def load_laugh_and_audio(name: str, files: list[Path], *, tier=None,
+                         unknown_labels: str = "error", marker_motion=None):
+    """:func:`load_laugh`, and the audio it decoded to check it: ``(recording, notes, (samples,
+    sample_rate))``, the samples as :func:`~laughsynth.io.audio.load_audio` gives them (so that
+    an analysis of the laugh need not decode it again)."""
+    notes: list[str] = []
+    audio: list = []
+    recording = _load_laugh(name, files, tier, unknown_labels, notes, marker_motion, audio)
+    return recording, notes, audio[0]
 
 
 def no_usable_laugh(root: Path, skipped) -> InputError:

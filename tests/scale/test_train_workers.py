@@ -119,3 +119,40 @@ def test_the_pool_gives_results_in_task_order_and_keeps_its_processes(workers):
             # the processes of the analysis serve the evaluation too: no new start
             assert {pid for pid, _ in pool.map(_pid_and_square, range(6))} <= \
                 set(pool._executor._processes)
+
+
+@pytest.mark.parametrize("rate", [16000, 22050])
+def test_the_analysis_of_the_decoded_audio_is_that_of_the_file(corpus, tmp_path, rate):
+    # the worker hands the samples the corpus reader decoded to the analysis (no second
+    # decode): the laugh measured is the one measured from the file, at 16 kHz or another rate
+    import soundfile
+
+    from laughsynth.features import FeatureNormalization
+    from laughsynth.frontend import analyze_laugh
+    from laughsynth.io.audio import load_audio, resample
+    from laughsynth.io.corpus import corpus_files, load_laugh_and_audio
+    from laughsynth.train_workers import _measure, _Task
+
+    _root, laughs = corpus_files(corpus)
+    name, files = laughs[0]
+    if rate != 16000:
+        wav = next(p for p in files if p.suffix == ".wav")
+        samples, file_rate = load_audio(wav)
+        copy = tmp_path / wav.name
+        soundfile.write(copy, resample(samples, file_rate, rate), rate, subtype="PCM_16")
+        files = [copy if p == wav else p for p in files]
+    recording, _notes, audio = load_laugh_and_audio(name, files)
+    samples, file_rate = load_audio(recording.audio_path)
+    assert audio[1] == file_rate == rate
+    np.testing.assert_array_equal(audio[0], samples)
+    task = _Task(name, tuple(files), 25.0, None, "error", FeatureNormalization(), None)
+    got = _measure(task, recording, audio)
+    expected = analyze_laugh(recording.audio_path, recording.transcript, fps=25.0,
+                             normalization=FeatureNormalization())
+    assert got.duration_s == expected.duration_s
+    np.testing.assert_array_equal(got.samples, expected.samples)
+    for field in ("f0_hz", "intensity_db", "envelope_db"):
+        np.testing.assert_array_equal(getattr(got.prosody, field),
+                                      getattr(expected.prosody, field))
+    np.testing.assert_array_equal(got.features, expected.features)
+    np.testing.assert_array_equal(got.frame_classes, expected.frame_classes)
