@@ -133,9 +133,10 @@ class LaughData:
         return set(COVERAGE_GROUPS[group]) <= self.masked
 
 
-def _motion_on_grid(animation_file, fps: float, n_frames: int, ids) -> np.ndarray:
-    """Held values of ``ids`` resampled (linearly) from the file's rate onto frames k / fps."""
-    held = animation_file.held()[:, [i - 1 for i in ids]].astype(float)
+def _motion_on_grid(animation_file, held, fps: float, n_frames: int, ids) -> np.ndarray:
+    """Held values (``held``: ``animation_file.held()``) of ``ids`` resampled (linearly) from
+    the file's rate onto frames k / fps."""
+    held = held[:, [i - 1 for i in ids]].astype(float)
     source_t = np.arange(animation_file.n_frames) / animation_file.fps
     target_t = np.arange(n_frames) / fps
     if animation_file.n_frames == n_frames and animation_file.fps == fps:
@@ -148,8 +149,9 @@ def laugh_data(recording, fps: float, laugh) -> LaughData:
     """A corpus laugh on the model's frame grid: its analysed ``laugh`` (a
     :class:`~laughsynth.frontend.Laugh`) and its motion resampled to ``fps``."""
     n = laugh.n_frames
-    lips = _motion_on_grid(recording.fap, fps, n, LIP_JAW_FAPS)
-    upper = _motion_on_grid(recording.fap, fps, n, UPPER_FACE_FAPS)
+    held = recording.fap.held()  # once for both face parts
+    lips = _motion_on_grid(recording.fap, held, fps, n, LIP_JAW_FAPS)
+    upper = _motion_on_grid(recording.fap, held, fps, n, UPPER_FACE_FAPS)
     return LaughData(recording.name, laugh.frame_classes, laugh.features, lips, upper,
                      laugh.transcript, frozenset(recording.fap.ever_masked))
 
