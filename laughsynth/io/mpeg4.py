@@ -88,18 +88,64 @@ def _animation_text_chunks(kind: str, name: str, fps: float, ids, values):
     # the header name must be one printable-ASCII token
     safe_name = re.sub(r"[^!-~]", "_", "_".join(str(name).split())) or "laugh"
     yield f"2.1 {safe_name} {fps_text} {n_frames}\n"
-    # One %-format of a chunk's value lines (%d of an int is its str(); a per-value str() and
-    # join costs three times as much), then every newline becomes one followed by the mask line:
-    # the mask kept out of the format's template, which would otherwise scan it frame by frame.
-    value_template = " ".join(["%d"] * (len(ids) + 1)) + "\n"
+    # A chunk's value lines are made in one piece, then every line break becomes one followed by
+    # the mask line (the mask kept out of the formatting, which would otherwise scan it frame by
+    # frame).
     before_values = "\n" + mask_line + "\n"
     numbered = np.empty((n_frames, len(ids) + 1), dtype=np.int64)
     numbered[:, 0] = np.arange(n_frames)
     numbered[:, 1:] = ints
+    table = _decimal_table(int(np.abs(numbered).max()), numbered.size)
+    value_template = " ".join(["%d"] * (len(ids) + 1)) + "\n"
     for first in range(0, n_frames, _WRITE_CHUNK_FRAMES):
         chunk = numbered[first:first + _WRITE_CHUNK_FRAMES]
-        values_text = (value_template * chunk.shape[0]) % tuple(chunk.ravel().tolist())
-        yield mask_line + "\n" + values_text[:-1].replace("\n", before_values) + "\n"
+        if table is not None:
+            # every value's str() looked up and joined by spaces, a line break as one more
+            # "value" at the end of each frame: "k v1 ... vm \n k v1 ... vm \n"
+            tokens = np.empty((chunk.shape[0], chunk.shape[1] + 1), dtype=object)
+            tokens[:, :-1] = table[chunk + (table.size // 2)]
+            tokens[:, -1] = "\n"
+            lines = " ".join(tokens.ravel().tolist())
+            yield mask_line + "\n" + lines[:-2].replace(" \n ", before_values) + "\n"
+        else:
+            # %d of an int is its str(); a per-value str() and join costs three times as much
+            lines = (value_template * chunk.shape[0]) % tuple(chunk.ravel().tolist())
+            yield mask_line + "\n" + lines[:-1].replace("\n", before_values) + "\n"
+
+
+#: Largest magnitude whose str() is kept in a table (262,143 strings, about 15 MB): frame
+#: numbers up to 87 minutes at 25 fps, angles up to 1.3 rad.
+_TABLE_LIMIT = 2**17 - 1
+#: The tables of str(v) for v in -limit..limit made so far, by limit.
+_DECIMAL_TABLES: dict[int, np.ndarray] = {}
+#: Values written by %-formatting in this process, by the table that would have served them.
+_VALUES_WITHOUT_TABLE: dict[int, int] = {}
+
+
+def _decimal_table(largest: int, n_values: int):
+    """An object array of ``str(v)`` for v in -limit..limit, limit >= ``largest`` (index
+    ``v + limit``), or None to %-format instead.
+
+    A table costs about what formatting two values per entry costs, so it is made once the
+    process has written that many values it would have served (a dialogue agent or a batch
+    worker gets it after a few laughs; a single short render never pays for it). Magnitudes
+    beyond :data:`_TABLE_LIMIT` are %-formatted.
+    """
+    if largest > _TABLE_LIMIT:
+        return None
+    limit = 1023
+    while limit < largest:
+        limit = 2 * limit + 1
+    for made in sorted(_DECIMAL_TABLES):
+        if made >= limit:
+            return _DECIMAL_TABLES[made]
+    waiting = _VALUES_WITHOUT_TABLE[limit] = _VALUES_WITHOUT_TABLE.get(limit, 0) + n_values
+    if waiting < 2 * (2 * limit + 1):
+        return None
+    table = np.array([str(v) for v in range(-limit, limit + 1)], dtype=object)
+    table.flags.writeable = False
+    _DECIMAL_TABLES[limit] = table
+    return table
 
 
 def format_animation_file(kind: str, name: str, fps: float, ids, values) -> str:
