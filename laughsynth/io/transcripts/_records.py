@@ -250,6 +250,7 @@ def build(records, path: Path, extra_labels, unknown, phonemes=None) -> Transcri
         raise InputError("holds no segments (empty transcript)", path)
     check_count(len(records), path)
     segments = []
+    mapping: dict[str, tuple[str, bool | None]] = {}
     previous_end = 0.0
     previous_where = ""
     for k, rec in enumerate(records):
@@ -280,10 +281,13 @@ def build(records, path: Path, extra_labels, unknown, phonemes=None) -> Transcri
                            f"{previous_end:g} s")
             raise InputError(f"{rec.where}: ends at {rec.end:g} s, {problem}", path)
         text = rec.label if phonemes is None or phonemes[k] is None else phonemes[k]
-        try:
-            phoneme, implied = map_label(text, extra_labels, unknown)
-        except InputError as err:
-            raise InputError(f"{rec.where}: {err}", path) from None
+        mapped = mapping.get(text)  # a laugh repeats a handful of labels
+        if mapped is None:
+            try:
+                mapped = mapping[text] = map_label(text, extra_labels, unknown)
+            except InputError as err:
+                raise InputError(f"{rec.where}: {err}", path) from None
+        phoneme, implied = mapped
         inhaled = resolve_inhaled(phoneme, rec.inhaled, implied)
         segments.append(Segment(rec.start, rec.end, phoneme, inhaled, rec.label.strip()))
         previous_end, previous_where = rec.end, rec.where

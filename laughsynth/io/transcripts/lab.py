@@ -15,6 +15,7 @@ from ...errors import InputError
 from ...transcript import Transcript
 from ...validation import check_choice
 from ._records import (
+    MAX_SEGMENTS,
     Record,
     build,
     check_count,
@@ -51,13 +52,6 @@ def _is_short_digits(token: str) -> bool:
     return len(token) <= 18 and token.isascii() and token.isdigit()
 
 
-def _time(token: str, number: int, path) -> float:
-    """A time token as a float; the regular expression only for what is not plain digits."""
-    if _is_short_digits(token):
-        return float(int(token))
-    return parse_time(token, f"line {number}", path)
-
-
 def read_lab(
     path,
     *,
@@ -91,36 +85,39 @@ def read_lab(
     check_options(extra_labels, unknown)
     check_choice(time_unit, "time_unit", TIME_UNITS)
     text = decode(read_bytes(path), path)
-    rows = []  # (line number, start token, end token, label)
+    rows = []  # (line number, start, end, label)
+    all_integer = True  # every time written as a whole number (HTK's own)
     for number, line in enumerate(lines(text), start=1):
-        stripped = line.strip()
-        if not stripped or stripped.startswith("#"):
+        fields = line.split(None, 3)
+        if not fields or fields[0].startswith("#"):
             continue
-        if stripped == "///":
+        if len(fields) == 1 and fields[0] == "///":
             break
-        fields = stripped.split(None, 3)
         if len(fields) < 3:
             raise InputError(
                 f"line {number}: expected 'start end label', found {len(fields)} field(s): "
-                f"{stripped[:60]!r}",
+                f"{line.strip()[:60]!r}",
                 path,
             )
-        rows.append((number, fields[0], fields[1], fields[2]))
-        check_count(len(rows), path, "lines")
+        times = []
+        for token in fields[:2]:
+            if _is_short_digits(token):
+                times.append(float(int(token)))
+            else:
+                times.append(parse_time(token, f"line {number}", path))
+                all_integer = all_integer and is_integer_time(token)
+        rows.append((number, times[0], times[1], fields[2]))
+        if len(rows) > MAX_SEGMENTS:
+            check_count(len(rows), path, "lines")
 
-    values = [(_time(a, n, path), _time(b, n, path)) for n, a, b, _ in rows]
     if time_unit == "auto":
-        all_integer = all(_is_short_digits(a) or is_integer_time(a) for _, a, _, _ in rows) \
-            and all(_is_short_digits(b) or is_integer_time(b) for _, _, b, _ in rows)
-        largest = max((abs(v) for pair in values for v in pair), default=0.0)
+        largest = max((max(abs(a), abs(b)) for _, a, b, _ in rows), default=0.0)
         seconds = not all_integer or largest < HTK_AUTO_SECONDS_BELOW
     else:
         seconds = time_unit == "seconds"
     scale = 1.0 if seconds else 1.0 / HTK_UNITS_PER_SECOND
-    records = [
-        Record(start * scale, end * scale, label, f"line {n}")
-        for (n, _, _, label), (start, end) in zip(rows, values)
-    ]
+    records = [Record(start * scale, end * scale, label, f"line {n}")
+               for n, start, end, label in rows]
     return build(records, path, extra_labels, unknown)
 
 
