@@ -112,9 +112,12 @@ def selection_cost(
 # -- selection ------------------------------------------------------------------------------------
 #: Targets whose K x K distance matrices the DP computes in one batched matrix product: large
 #: enough that the per-call overhead of numpy no longer dominates (K = 100, d = 19: one product
-#: per target cost more in overhead than in arithmetic), small enough to stay in cache
-#: (128 x 100 x 100 float32 = 5 MB).
+#: per target cost more in overhead than in arithmetic).
 _DP_BLOCK = 128
+#: Targets whose join costs the DP gathers at a time from a table: 32 x 100 x 100 float32
+#: (1.3 MB) stay in this machine's L2 cache until the DP's steps read them; blocks of 128 left
+#: the cache and made the whole search 1.8x slower (60 s and 100-laugh inputs).
+_DP_GATHER_BLOCK = 32
 #: Phonemes whose candidate pools are shuffled and sorted at a time (bounds the memory: 1024 x
 #: 438 candidates x 8 bytes = 3.6 MB per array with the shipped model).
 _SORT_CHUNK = 1024
@@ -276,8 +279,10 @@ def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) ->
     through = np.empty((width, width))
     # through[j, arg[j]] as one flat take: a 2-D fancy index costs twice as much per step
     flat_through, row_starts = through.reshape(-1), np.arange(width) * width
-    for first in range(1, n_targets, _DP_BLOCK):
-        stop = min(first + _DP_BLOCK, n_targets)
+    block = _DP_GATHER_BLOCK if step_costs is not None and step_costs.table is not None \
+        else _DP_BLOCK
+    for first in range(1, n_targets, block):
+        stop = min(first + block, n_targets)
         if step_costs is not None:
             steps = step_costs.block(first, stop)
         for t in range(first, stop):
