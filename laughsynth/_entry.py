@@ -2,10 +2,17 @@
 
 The command-line module imports numpy and friends; a SIGINT while they load would otherwise end in
 a traceback before :func:`laughsynth.cli.main` can handle it.
+
+When the command is done, every object is frozen out of the garbage collector (``gc.freeze``)
+before the interpreter ends: its shutdown collections would otherwise walk every object the
+command made (the model, the animation, numpy's and Praat's modules) only to let the process go,
+some 40 ms of a render's 0.3 s. Files are closed by then (every output is written and renamed
+inside the command), and the standard streams are flushed at exit either way.
 """
 
 from __future__ import annotations
 
+import gc
 import sys
 
 
@@ -15,4 +22,6 @@ def main() -> int:
     except KeyboardInterrupt:
         print("laughsynth: interrupted", file=sys.stderr)
         return 130
-    return cli_main()
+    status = cli_main()
+    gc.freeze()
+    return status

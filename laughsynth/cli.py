@@ -683,4 +683,8 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    _status = main()
+    import gc
+
+    gc.freeze()  # the process ends next: see laughsynth._entry
+    sys.exit(_status)
