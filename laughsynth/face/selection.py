@@ -152,13 +152,32 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
             rows = chunk + local
             shuffled = pool[np.stack([permutations[row] for row in local])]
             pool_costs = np.abs(db.durations_s[shuffled] - durations[rows, None])
-            order = np.argsort(pool_costs, axis=1, kind="stable")[:, :width]
+            order = _stable_smallest(pool_costs, width)
             kept = order.shape[1]
             candidates[rows, :kept] = np.take_along_axis(shuffled, order, axis=1)
             candidates[rows, kept:] = pool[0]
             costs[rows, :kept] = np.take_along_axis(pool_costs, order, axis=1)
             counts[rows] = kept
     return candidates, costs, counts
+
+
+def _stable_smallest(values: np.ndarray, k: int) -> np.ndarray:
+    """``np.argsort(values, axis=1, kind="stable")[:, :k]`` for a 2-D float array without NaN,
+    without sorting whole rows (a trained model's pools hold thousands of segments): each row's
+    k-th smallest value is found by partition, the values below it and the first of those equal
+    to it (in row order) are kept, and only those k are sorted (stable, so equal values keep
+    their row order)."""
+    n_rows, n_columns = values.shape
+    if k >= n_columns:
+        return np.argsort(values, axis=1, kind="stable")
+    threshold = np.partition(values, k - 1, axis=1)[:, k - 1:k]
+    below = values < threshold
+    equal = values == threshold
+    room = k - below.sum(axis=1, keepdims=True)  # how many of the equal values fit, >= 1
+    keep = below | (equal & (np.cumsum(equal, axis=1) <= room))
+    columns = np.nonzero(keep)[1].reshape(n_rows, k)  # row by row, in row order
+    kept_values = np.take_along_axis(values, columns, axis=1)
+    return np.take_along_axis(columns, np.argsort(kept_values, axis=1, kind="stable"), axis=1)
 
 
 def _greedy_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:
@@ -202,10 +221,18 @@ class _StepCosts:
 
     def __init__(self, db, candidates, w_cont: float):
         self.w_cont = w_cont
-        self.ends32 = db.end_frames.astype(np.float32)
-        self.starts32 = db.start_frames.astype(np.float32)
-        self.end_sq = np.einsum("ij,ij->i", self.ends32, self.ends32)
-        self.start_sq = np.einsum("ij,ij->i", self.starts32, self.starts32)
+        cache = getattr(db, "selection_cache", None)
+        frames = None if cache is None else cache.get("float32 frames")
+        if frames is None:
+            ends32 = db.end_frames.astype(np.float32)
+            starts32 = db.start_frames.astype(np.float32)
+            frames = (ends32, starts32, np.einsum("ij,ij->i", ends32, ends32),
+                      np.einsum("ij,ij->i", starts32, starts32))
+            for array in frames:
+                array.flags.writeable = False
+            if cache is not None:
+                cache["float32 frames"] = frames
+        self.ends32, self.starts32, self.end_sq, self.start_sq = frames
         self.candidates = candidates
         # the segments in use, without sorting the T x K candidates (np.unique would cost more
         # than the table)
