@@ -1,7 +1,8 @@
 """Array helpers shared by every layer.
 
-``np.unique``, ``np.median`` and ``np.percentile`` import ``numpy.ma`` on their first call: about
-12 ms, a twentieth of a whole ``laughsynth render`` process. The render path uses these instead;
+``np.unique``, ``np.median`` and ``np.percentile`` import ``numpy.ma`` on their first call (about
+12 ms here, a twentieth of a whole ``laughsynth render`` process: ``python -X importtime -c
+"import numpy.ma"`` shows it). The render path uses these instead;
 each gives numpy's result bit for bit on the arrays it takes (tests/test_arrays.py checks them
 against numpy).
 """

@@ -9,7 +9,8 @@ the script times, interleaved in one run (floor, render, render + save, floor, .
 of ``--repeat`` runs of each (slower runs measure other load on the machine, not the code):
 
 * ``render / floor`` (``laughsynth.render``) and ``render+save / floor`` (``Animation.save``:
-  ``.fap``, ``.bap``, ``.wav``);
+  ``.fap``, ``.bap``, ``.wav``), and the save alone of one rendered animation (its share of the
+  floor: the difference of the two minima above is noisier);
 * the peak resident memory (``VmHWM``) of a fresh process that does the floor, one that
   renders, and one that renders and saves (one run each: memory does not depend on the load);
 * for the 44.1 kHz case, the render+save process's peak memory per audio minute: the slope
@@ -164,8 +165,10 @@ def time_case(audio: Path, transcript: Path, out: Path, repeat: int) -> dict:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         render_and_save()  # warm lazy imports and the model cache once
+        rendered = laughsynth.render(audio, transcript)
         return interleaved({"floor": lambda: floor(str(audio)), "render": render,
-                            "render+save": render_and_save}, repeat)
+                            "render+save": render_and_save,
+                            "save": lambda: rendered.save(out / "bench")}, repeat)
 
 
 def cli_ratio(repeat: int, out: Path) -> dict:
@@ -235,7 +238,8 @@ def _print_row(case, duration, times, memory) -> None:
     if times:
         text += (f" floor {times['floor']:7.2f} s  render {times['render']:7.2f} s "
                  f"({times['render'] / times['floor']:.2f}x)  render+save "
-                 f"{times['render+save']:7.2f} s ({times['render+save'] / times['floor']:.2f}x)")
+                 f"{times['render+save']:7.2f} s ({times['render+save'] / times['floor']:.2f}x)"
+                 f"  save alone {times['save']:.2f} s ({times['save'] / times['floor']:.2f}x)")
     text += (f"  peak RSS floor {memory['floor']:.0f} MiB, render {memory['render']:.0f} MiB, "
              f"render+save {memory['save']:.0f} MiB")
     print(text, flush=True)
