@@ -186,7 +186,9 @@ def test_sigint_during_the_commit_is_delivered_after_it(tmp_path, monkeypatch):
     old_outputs(tmp_path)
 
     def interrupting_replace(src, dst, _real=os.replace):
-        os.kill(os.getpid(), signal.SIGINT)  # handled at once unless held back
+        # raise_signal, not os.kill: a signal sent to the process may land on another thread
+        # (a progress bar's monitor left by an earlier test) and be handled later
+        signal.raise_signal(signal.SIGINT)  # handled at once unless held back
         _real(src, dst)
 
     monkeypatch.setattr(os, "replace", interrupting_replace)
