@@ -184,6 +184,10 @@ def test_an_unwritable_folder_is_one_line_naming_the_target(tmp_path):
 
 def test_sigint_during_the_commit_is_delivered_after_it(tmp_path, monkeypatch):
     old_outputs(tmp_path)
+    # Python's own Ctrl-C handler, whatever an earlier test in this process left installed (in
+    # CI, under xdist, this test failed after others had run in its worker, never alone)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    request_restore = previous if previous is not None else signal.default_int_handler
 
     def interrupting_replace(src, dst, _real=os.replace):
         # raise_signal, not os.kill: a signal sent to the process may land on another thread
@@ -197,6 +201,7 @@ def test_sigint_during_the_commit_is_delivered_after_it(tmp_path, monkeypatch):
     monkeypatch.undo()
     assert contents(tmp_path) == new_contents() and listing(tmp_path) == sorted(NAMES)
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    signal.signal(signal.SIGINT, request_restore)
 
 
 CHILD = textwrap.dedent("""
