@@ -242,14 +242,14 @@ class _StepCosts:
         self.table = None
         if used.size > self.MAX_TABLE or used.size ** 2 > candidates.size * candidates.shape[1]:
             return  # the blocks' own products cost less than a table
-        cache = getattr(db, "selection_cache", None)
         kept = None if cache is None else cache.get("join table")
         if kept is None and cache is not None and db.n_segments <= self.MAX_TABLE \
                 and db.n_segments ** 2 <= 2 * used.size ** 2:
             # most segments are in use: the table of all of them, kept with the database, serves
             # this search and every later one
             kept = self._table(db, np.arange(db.n_segments))
-            kept[0].flags.writeable = False  # shared by every later search
+            for array in kept[:2]:
+                array.flags.writeable = False  # shared by every later search
             cache["join table"] = kept
         table, position_of, n_table = kept if kept is not None else self._table(db, used)
         self.table = table if w_cont == 1.0 else table * w_cont
