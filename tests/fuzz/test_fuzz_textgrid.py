@@ -6,7 +6,7 @@ import functools
 import tempfile
 from pathlib import Path
 
-from hypothesis import event, given
+from hypothesis import given
 from hypothesis import strategies as st
 from transcript_strategies import (
     UNKNOWN,
@@ -152,33 +152,3 @@ def test_corrupted_binary_textgrids(tmp_path, data):
     path = tmp_path / "fuzz.TextGrid"
     path.write_bytes(bytes(blob[:cut]))
     check_reads_or_refuses(path, unknown=data.draw(UNKNOWN))
-
-
-def check_tokens_agree(text: str) -> None:
-    """The one-pass tokenizer reads a text TextGrid to the same tiers as the token-by-token
-    reader, and gives up (the file is read again) wherever that reader refuses it."""
-    from laughsynth.errors import InputError
-    from laughsynth.io.transcripts import textgrid as tg
-
-    path = Path("fuzz.TextGrid")
-    try:
-        expected = tg._read_tiers(tg._PraatText(text, path))
-    except InputError:
-        expected = None
-    try:
-        got = tg._read_tiers(tg._PraatTokens(text, path))
-    except tg._Reread:
-        got = None
-    assert got == expected, (got, expected)
-    if expected is not None:
-        event("same tiers")
-
-
-@given(content=textgrid_files())
-def test_one_pass_tokens_read_what_the_reader_reads(content):
-    check_tokens_agree(content)
-
-
-@given(tokens=st.lists(TOKENS, max_size=60), separator=st.sampled_from([" ", "\n", "\r\n"]))
-def test_one_pass_tokens_of_token_soup(tokens, separator):
-    check_tokens_agree(HEADER + separator.join(tokens))

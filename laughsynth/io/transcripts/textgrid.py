@@ -70,9 +70,6 @@ _TOKEN = re.compile(
           | (?P<end>\Z))""",
     re.VERBOSE | re.ASCII,
 )
-#: Text TextGrids of up to this many characters are tokenized in one pass (:class:`_PraatTokens`:
-#: a list of at most half a million tokens, a few tens of MB); longer ones token by token.
-_TOKENS_AT_ONCE = 1 << 20
 _BINARY_MAGIC = b"ooBinaryFile"
 _LONE_SURROGATE = re.compile("[\ud800-\udfff]")
 _LEADING_SPACE = re.compile("[\ufeff \t\r\n]*")
@@ -159,70 +156,6 @@ class _PraatText:
     def exists(self, what: str) -> bool:
         return self._next("flag", what)[0] == "<exists>"
 
-    def entries(self, name: str, is_interval: bool, size: int) -> tuple:
-        return tuple(_entries(self, name, is_interval, size))
-
-
-class _Reread(Exception):
-    """:class:`_PraatTokens` found a problem: the file is read again by :class:`_PraatText`,
-    which names it and its line."""
-
-
-class _PraatTokens(_PraatText):
-    """:class:`_PraatText` with every token found in one pass (``re.findall``: the same matches,
-    one after the other, as ``_PraatText`` makes one call at a time: every match but the last,
-    at the end, takes at least one character, so each starts where the previous one ended).
-
-    It reads a well-formed file to the same fields, four times faster; its errors are a
-    :class:`_Reread` (the position of a token is not kept), and the caller reads the file again
-    with :class:`_PraatText` for the error message.
-    """
-
-    def __init__(self, text: str, path: Path):
-        super().__init__(text, path)
-        # (text, closed, flag, number, end) per token; the last is the end of the text
-        self.tokens = _TOKEN.findall(text)
-        self.index = 0
-
-    def error(self, message: str, position: int | None = None) -> _Reread:
-        return _Reread()
-
-    def _next(self, kind: str, what) -> tuple[str, int]:
-        if self.index >= len(self.tokens):
-            raise _Reread()  # past the end
-        text, closed, flag, number, _end = self.tokens[self.index]
-        self.index += 1
-        token = text if kind == "text" and closed else flag if kind == "flag" else \
-            number if kind == "number" else ""
-        if not token:  # another kind, the end, or a text without its closing quote
-            raise _Reread()
-        return token, -1
-
-    def entries(self, name: str, is_interval: bool, size: int) -> tuple:
-        """What :func:`_entries` reads, taken from the token list in one loop."""
-        tokens = self.tokens
-        width = 3 if is_interval else 2
-        first = self.index
-        stop = first + width * size
-        if stop > len(tokens):
-            raise _Reread()
-        number = NUMBER.fullmatch
-        out = []
-        for k in range(first, stop, width):
-            start_token = tokens[k][3]
-            end_token = tokens[k + 1][3] if is_interval else start_token
-            text, closed = tokens[k + width - 1][:2]
-            if not (start_token and end_token and closed and number(start_token)
-                    and number(end_token)):
-                raise _Reread()
-            start = float(start_token)
-            end = float(end_token) if is_interval else start
-            if not (math.isfinite(start) and math.isfinite(end)):
-                raise _Reread()
-            out.append((start, end, text[1:-1].replace('""', '"').strip()))
-        self.index = stop
-        return tuple(out)
-
 
 class _PraatBinary:
     """Reads the fields of a Praat binary file in order (big-endian), within the file's bytes.
@@ -270,9 +203,6 @@ class _PraatBinary:
 
     def exists(self, what: str) -> bool:
         return self._take(1, what) != b"\x00"
-
-    def entries(self, name: str, is_interval: bool, size: int) -> tuple:
-        return tuple(_entries(self, name, is_interval, size))
 
     def class_name(self, what: str) -> str:
         """One length byte, then Latin-1 characters."""
@@ -332,7 +262,7 @@ def _read_tiers(reader) -> list[_Tier]:
         if total > MAX_TEXTGRID_ENTRIES:
             raise reader.error(f"the tiers hold more than {MAX_TEXTGRID_ENTRIES:,} intervals and "
                                "points together")
-        tiers.append(_Tier(name, is_interval, reader.entries(name, is_interval, size)))
+        tiers.append(_Tier(name, is_interval, tuple(_entries(reader, name, is_interval, size))))
     return tiers
 
 
@@ -408,11 +338,6 @@ def _read_text_tiers(text: str, size: int, path: Path) -> list[_Tier]:
         )
     if 'Object class = "TextGrid' not in head:
         raise InputError("is a Praat file but not a TextGrid (see its 'Object class')", path)
-    if len(text) <= _TOKENS_AT_ONCE:
-        try:
-            return _read_tiers(_PraatTokens(text, path))
-        except _Reread:
-            pass  # read again token by token, for the message
     return _read_tiers(_PraatText(text, path))
 
 
@@ -543,10 +468,9 @@ def read_textgrid(
     airflow = _airflow_tier(tiers, airflow_tier, index, path)
 
     records = []
-    tier_name = shown(phoneme_tier.name)
     for k, (start, end, label) in enumerate(phoneme_tier.entries, start=1):
         stated = None if airflow is None else airflow.at(0.5 * (start + end))
-        where = f"tier {tier_name} interval {k} ({start:g}-{end:g} s)"
+        where = f"tier {shown(phoneme_tier.name)} interval {k} ({start:g}-{end:g} s)"
         records.append(Record(start, end, label, where, stated))
     return build(records, path, extra_labels, unknown)
 
