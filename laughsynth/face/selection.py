@@ -263,11 +263,11 @@ class _StepCosts:
         # class) then sit close together in the table, so a block's gather reads a few cache
         # lines per row instead of one per element (the values are the same in any numbering).
         segments = segments[np.lexsort((db.durations_s[segments], db.class_keys[segments]))]
-        # table[f, p] = distance of the join from segment segments[p] to segments[f], made in
-        # that orientation (the same sums and products as _distances, operands swapped)
-        table = self.start_sq[segments][:, None] + self.end_sq[segments][None, :]
-        table -= 2.0 * (self.starts32[segments] @ self.ends32[segments].T)
-        table = np.sqrt(np.maximum(table, 0.0, out=table), out=table)
+        # table[f, p] = distance of the join from segment segments[p] to segments[f]: made in
+        # that orientation by _distances with the roles of starts and ends swapped (the same sums
+        # and products, no transposed copy)
+        table = _distances(self.starts32, self.ends32, self.start_sq, self.end_sq, segments,
+                           segments)
         # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
         position_of = np.zeros(db.n_segments, dtype=np.int32)
         position_of[segments] = np.arange(segments.size, dtype=np.int32)
