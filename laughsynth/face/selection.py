@@ -135,6 +135,7 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
     memory of the shuffled pools on long inputs).
     """
     pools = {int(key): db.candidates(int(key)) for key in sorted_unique(classes)}
+    pool_durations = {key: db.durations_s[pool] for key, pool in pools.items()}
     width = max(pool.shape[0] for pool in pools.values())
     if max_candidates is not None:
         width = min(width, max_candidates)
@@ -144,18 +145,25 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
     counts = np.empty(n_targets, dtype=np.int64)
     for chunk in range(0, n_targets, _SORT_CHUNK):
         keys = classes[chunk:chunk + _SORT_CHUNK]
-        # drawn in phoneme order, so every phoneme gets the permutation the seeded stream gives it
-        permutations = [rng.permutation(pools[int(key)].shape[0]) for key in keys]
-        for key in sorted_unique(keys):
-            pool = pools[int(key)]
-            local = np.flatnonzero(keys == key)
+        rows_of = {int(key): np.flatnonzero(keys == key) for key in sorted_unique(keys)}
+        # row r of orders[key] becomes the permutation of the key's pool for the r-th phoneme of
+        # that class: Generator.permutation(n) is arange(n) shuffled, so shuffling the rows in
+        # place, in phoneme order, draws the same permutations without a copy of each
+        orders = {key: np.tile(np.arange(pools[key].shape[0]), (local.size, 1))
+                  for key, local in rows_of.items()}
+        slot = np.empty(keys.shape[0], dtype=np.int64)
+        for local in rows_of.values():
+            slot[local] = np.arange(local.size)
+        for key, row in zip(keys.tolist(), slot.tolist()):
+            rng.shuffle(orders[key][row])
+        for key, local in rows_of.items():
             rows = chunk + local
-            shuffled = pool[np.stack([permutations[row] for row in local])]
-            pool_costs = np.abs(db.durations_s[shuffled] - durations[rows, None])
+            order_in_pool = orders[key]
+            pool_costs = np.abs(pool_durations[key][order_in_pool] - durations[rows, None])
             order = _stable_smallest(pool_costs, width)
             kept = order.shape[1]
-            candidates[rows, :kept] = np.take_along_axis(shuffled, order, axis=1)
-            candidates[rows, kept:] = pool[0]
+            candidates[rows, :kept] = pools[key][np.take_along_axis(order_in_pool, order, axis=1)]
+            candidates[rows, kept:] = pools[key][0]
             costs[rows, :kept] = np.take_along_axis(pool_costs, order, axis=1)
             counts[rows] = kept
     return candidates, costs, counts

@@ -156,6 +156,28 @@ def test_tie_breaking_does_not_depend_on_how_many_phonemes_are_sorted_at_once(mo
     assert np.array_equal(select_units(db, targets_c, targets_d, max_candidates=4, seed=5), whole)
 
 
+@pytest.mark.parametrize("max_candidates", [1, 4, 11, None])
+def test_candidate_lists_are_each_pools_seeded_permutation_stably_sorted(max_candidates):
+    # the definition, one phoneme at a time: its pool permuted by the seeded stream's next
+    # permutation (drawn in phoneme order), stably sorted by duration cost, the first K kept
+    rng = np.random.default_rng(11)
+    db, *_ = random_problem(rng, n_segments=30, n_targets=1)
+    db.durations_s[:] = np.round(db.durations_s * 10) / 10  # many ties
+    targets_c, targets_d = rng.integers(1, 4, 25), np.round(rng.uniform(0.1, 0.4, 25), 1)
+    candidates, costs, counts = selection._candidate_lists(
+        db, targets_c, targets_d, max_candidates, np.random.default_rng(7))
+    stream = np.random.default_rng(7)
+    for t, (key, duration) in enumerate(zip(targets_c, targets_d)):
+        pool = db.candidates(int(key))
+        shuffled = pool[stream.permutation(pool.size)]
+        pool_costs = np.abs(db.durations_s[shuffled] - duration)
+        order = np.argsort(pool_costs, kind="stable")[:max_candidates]
+        assert counts[t] == order.size
+        assert np.array_equal(candidates[t, :counts[t]], shuffled[order])
+        assert np.array_equal(costs[t, :counts[t]], pool_costs[order])
+        assert np.all(np.isinf(costs[t, counts[t]:]))
+
+
 def test_batched_distances_equal_the_continuity_cost():
     rng = np.random.default_rng(4)
     db, *_ = random_problem(rng, n_segments=40, d=5)
