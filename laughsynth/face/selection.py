@@ -114,10 +114,10 @@ def selection_cost(
 #: enough that the per-call overhead of numpy no longer dominates (K = 100, d = 19: one product
 #: per target cost more in overhead than in arithmetic).
 _DP_BLOCK = 128
-#: Targets whose join costs the DP gathers at a time from a table: 32 x 100 x 100 float32
-#: (1.3 MB) stay in this machine's L2 cache until the DP's steps read them; blocks of 128 left
-#: the cache and made the whole search 1.8x slower (60 s and 100-laugh inputs).
-_DP_GATHER_BLOCK = 32
+#: Targets whose join costs the DP gathers at a time from a table: 16 x 100 x 100 float32
+#: (640 kB) stay in this machine's L2 cache (1 MB a core) until the DP's steps read them; blocks
+#: of 32 made the whole search 1.03-1.06x slower, blocks of 128, which leave the cache, 1.8x.
+_DP_GATHER_BLOCK = 16
 #: Phonemes whose candidate pools are shuffled and sorted at a time (bounds the memory: 1024 x
 #: 438 candidates x 8 bytes = 3.6 MB per array with the shipped model).
 _SORT_CHUNK = 1024
@@ -288,7 +288,9 @@ class _StepCosts:
             # converts both index arrays per element)
             positions = self.positions[first - 1:stop].astype(np.int64)
             index = (positions[1:] * self.n_used)[:, :, None] + positions[:-1, None, :]
-            return np.take(self.table, index)
+            # mode="wrap": the positions are in the table by construction, and numpy's
+            # wrapping loop is faster than its bounds-checking one (the search 1.04x)
+            return np.take(self.table, index, mode="wrap")
         distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
                               self.candidates[first - 1:stop - 1], self.candidates[first:stop])
         return np.ascontiguousarray((self.w_cont * distance).transpose(0, 2, 1))
