@@ -60,8 +60,8 @@ _WRITE_CHUNK_FRAMES = 4096
 
 
 def _animation_text_chunks(kind: str, name: str, fps: float, ids, values):
-    """The text of a .fap or .bap file (see :func:`format_animation_file`) in pieces of at most
-    :data:`_WRITE_CHUNK_FRAMES` frames, the header first."""
+    """The ASCII bytes of a .fap or .bap file (see :func:`format_animation_file`) in pieces of
+    at most :data:`_WRITE_CHUNK_FRAMES` frames, the header first."""
     n_tokens = _mask_tokens(kind)
     ids = [int(i) for i in ids]
     limit = _valid_id_limit(kind)
@@ -83,69 +83,87 @@ def _animation_text_chunks(kind: str, name: str, fps: float, ids, values):
     mask = ["0"] * n_tokens
     for i in ids:
         mask[i - 1] = "1"
-    mask_line = " ".join(mask)
+    mask_line = " ".join(mask).encode("ascii")
     fps_text = f"{fps:g}"
     # the header name must be one printable-ASCII token
     safe_name = re.sub(r"[^!-~]", "_", "_".join(str(name).split())) or "laugh"
-    yield f"2.1 {safe_name} {fps_text} {n_frames}\n"
+    yield f"2.1 {safe_name} {fps_text} {n_frames}\n".encode("ascii")
     # A chunk's value lines are made in one piece, then every line break becomes one followed by
     # the mask line (the mask kept out of the formatting, which would otherwise scan it frame by
     # frame).
-    before_values = "\n" + mask_line + "\n"
+    before_values = b"\n" + mask_line + b"\n"
     numbered = np.empty((n_frames, len(ids) + 1), dtype=np.int64)
     numbered[:, 0] = np.arange(n_frames)
     numbered[:, 1:] = ints
-    table = _decimal_table(int(np.abs(numbered).max()), numbered.size)
+    tables = _field_tables(int(np.abs(numbered).max()), numbered.size)
     value_template = " ".join(["%d"] * (len(ids) + 1)) + "\n"
     for first in range(0, n_frames, _WRITE_CHUNK_FRAMES):
         chunk = numbered[first:first + _WRITE_CHUNK_FRAMES]
-        if table is not None:
-            # every value's str() looked up and joined by spaces, a line break as one more
-            # "value" at the end of each frame: "k v1 ... vm \n k v1 ... vm \n"
-            tokens = np.empty((chunk.shape[0], chunk.shape[1] + 1), dtype=object)
-            tokens[:, :-1] = table[chunk + (table.size // 2)]
-            tokens[:, -1] = "\n"
-            lines = " ".join(tokens.ravel().tolist())
-            yield mask_line + "\n" + lines[:-2].replace(" \n ", before_values) + "\n"
+        if tables is not None:
+            # each value's field looked up (its digits, then a space, or a line break after a
+            # frame's last value, padded with NUL to 8 bytes) and the padding deleted
+            spaced, ended, offset = tables
+            fields = np.empty(chunk.shape, dtype=spaced.dtype)
+            fields[:, :-1] = spaced[chunk[:, :-1] + offset]
+            fields[:, -1] = ended[chunk[:, -1] + offset]
+            lines = fields.tobytes().translate(None, b"\0")
         else:
             # %d of an int is its str(); a per-value str() and join costs three times as much
-            lines = (value_template * chunk.shape[0]) % tuple(chunk.ravel().tolist())
-            yield mask_line + "\n" + lines[:-1].replace("\n", before_values) + "\n"
+            lines = ((value_template * chunk.shape[0]) % tuple(chunk.ravel().tolist())).encode()
+        yield mask_line + b"\n" + lines[:-1].replace(b"\n", before_values) + b"\n"
 
 
-#: Largest magnitude whose str() is kept in a table (262,143 strings, about 15 MB): frame
-#: numbers up to 87 minutes at 25 fps, angles up to 1.3 rad.
+#: Largest magnitude written through a table of fields: ``-131071`` and its separator fill the
+#: 8 bytes of a field. Frame numbers up to 87 minutes at 25 fps, angles up to 1.3 rad.
 _TABLE_LIMIT = 2**17 - 1
-#: The tables of str(v) for v in -limit..limit made so far, by limit.
-_DECIMAL_TABLES: dict[int, np.ndarray] = {}
-#: Values written by %-formatting in this process, by the table that would have served them.
+#: The field tables made so far, by limit (:func:`_field_tables`).
+_FIELD_TABLES: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
+#: Values %-formatted in this process, by the limit of the table that would have served them.
 _VALUES_WITHOUT_TABLE: dict[int, int] = {}
 
 
-def _decimal_table(largest: int, n_values: int):
-    """An object array of ``str(v)`` for v in -limit..limit, limit >= ``largest`` (index
-    ``v + limit``), or None to %-format instead.
+def _field_tables(largest: int, n_values: int):
+    """``(spaced, ended, limit)``: for v in -limit..limit (index ``v + limit``), ``str(v)``
+    followed by a space (``spaced``) or by a line break (``ended``), left-aligned in 8 bytes
+    padded with NUL, limit >= ``largest``; None to %-format instead.
 
-    A table costs about what formatting two values per entry costs, so it is made once the
-    process has written that many values it would have served (a dialogue agent or a batch
-    worker gets it after a few laughs; a single short render never pays for it). Magnitudes
-    beyond :data:`_TABLE_LIMIT` are %-formatted.
+    None beyond :data:`_TABLE_LIMIT`, and until this process has written, with this one, as
+    many values as half the table's entries (a short render %-formats its few values faster
+    than it would make a table; a dialogue agent or a batch worker gets one after a few laughs,
+    a long render at once). Tables made are kept for the process.
     """
     if largest > _TABLE_LIMIT:
         return None
     limit = 1023
     while limit < largest:
         limit = 2 * limit + 1
-    for made in sorted(_DECIMAL_TABLES):
+    for made in sorted(_FIELD_TABLES):
         if made >= limit:
-            return _DECIMAL_TABLES[made]
+            return _FIELD_TABLES[made]
+    # a table costs about what %-formatting half as many values costs (60 against 140 ns here)
     waiting = _VALUES_WITHOUT_TABLE[limit] = _VALUES_WITHOUT_TABLE.get(limit, 0) + n_values
-    if waiting < 2 * (2 * limit + 1):
+    if waiting < limit:
         return None
-    table = np.array([str(v) for v in range(-limit, limit + 1)], dtype=object)
-    table.flags.writeable = False
-    _DECIMAL_TABLES[limit] = table
-    return table
+    fields = np.zeros((2 * limit + 1, 8), dtype=np.uint8)
+    values = np.arange(-limit, limit + 1)
+    # the values with the same number of digits (10..99, -99..-10, ...) are runs of rows with
+    # the same layout: each digit column of a run is one array operation
+    for n_digits in range(1, len(str(limit)) + 1):
+        low, high = 10 ** (n_digits - 1) if n_digits > 1 else 0, min(10**n_digits - 1, limit)
+        for sign, rows in ((0, slice(limit + low, limit + high + 1)),
+                           (1, slice(limit - high, limit - max(low, 1) + 1))):
+            magnitude = np.abs(values[rows])
+            fields[rows, 0] = ord("-")  # overwritten by the first digit when positive
+            for column in range(n_digits):
+                place = 10 ** (n_digits - 1 - column)
+                fields[rows, sign + column] = ord("0") + magnitude // place % 10
+            fields[rows, sign + n_digits] = ord(" ")
+    ended = fields.copy()
+    ended[ended == ord(" ")] = ord("\n")  # the separator is the only space
+    spaced, ended = fields.view("S8").reshape(-1), ended.view("S8").reshape(-1)
+    spaced.flags.writeable = ended.flags.writeable = False
+    _FIELD_TABLES[limit] = (spaced, ended, limit)
+    return _FIELD_TABLES[limit]
 
 
 def format_animation_file(kind: str, name: str, fps: float, ids, values) -> str:
@@ -163,7 +181,7 @@ def format_animation_file(kind: str, name: str, fps: float, ids, values) -> str:
     values : array, shape (n_frames, len(ids))
         File units (FAPU counts or 1e-5 rad); rounded to the nearest integer.
     """
-    return "".join(_animation_text_chunks(kind, name, fps, ids, values))
+    return b"".join(_animation_text_chunks(kind, name, fps, ids, values)).decode("ascii")
 
 
 def write_animation_file(path, kind: str, name: str, fps: float, ids, values) -> None:
@@ -174,9 +192,9 @@ def write_animation_file(path, kind: str, name: str, fps: float, ids, values) ->
     chunks = _animation_text_chunks(kind, name, fps, ids, values)
     header = next(chunks)  # validates the arguments before the file is created
     with check_path(path, "output path").open("wb") as out:
-        out.write(header.encode("ascii"))
+        out.write(header)
         for chunk in chunks:
-            out.write(chunk.encode("ascii"))
+            out.write(chunk)
 
 
 @dataclass
