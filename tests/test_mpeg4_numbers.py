@@ -50,7 +50,7 @@ def test_a_file_without_parameters_is_the_same_both_ways():
     assert _formatted((), np.zeros((3, 0)), TABLES) == _formatted((), np.zeros((3, 0)), None)
 
 
-@pytest.mark.parametrize("limit", [1023, 2**17 - 1])
+@pytest.mark.parametrize("limit", [1023, 2**19 - 1])
 def test_every_field_is_str_of_its_value_then_its_separator(limit):
     spaced, ended, made = _table(limit)
     assert made == limit and spaced.size == ended.size == 2 * limit + 1

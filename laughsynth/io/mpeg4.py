@@ -113,9 +113,10 @@ def _animation_text_chunks(kind: str, name: str, fps: float, ids, values):
         yield mask_line + b"\n" + lines[:-1].replace(b"\n", before_values) + b"\n"
 
 
-#: Largest magnitude written through a table of fields: ``-131071`` and its separator fill the
-#: 8 bytes of a field. Frame numbers up to 87 minutes at 25 fps, angles up to 1.3 rad.
-_TABLE_LIMIT = 2**17 - 1
+#: Largest magnitude written through a table of fields (``-524287`` and its separator fill the
+#: 8 bytes of a field; the largest table, 16 MB, is made only for values that need it): frame
+#: numbers up to 5.8 hours at 25 fps, angles up to 5.2 rad.
+_TABLE_LIMIT = 2**19 - 1
 #: The field tables made so far, by limit (:func:`_field_tables`).
 _FIELD_TABLES: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
 #: Values %-formatted in this process, by the limit of the table that would have served them.
