@@ -70,18 +70,23 @@ def test_after_sigkill_at_random_moments_the_next_render_is_clean():
 @pytest.mark.slow
 def test_sigkill_while_writing_then_a_second_render_leaves_the_new_outputs_only(
         tmp_path, reference):
-    old_outputs(tmp_path)
-    proc = subprocess.Popen(render_command(tmp_path / "laugh"), cwd=ROOT)
-    work = None
-    while proc.poll() is None and work is None:  # kill as soon as the first output is written
-        for name in os.listdir(tmp_path):
-            if name.startswith(".") and os.path.exists(tmp_path / name / "new-0.fap"):
-                work = name
-        time.sleep(0.0005)
-    assert work is not None, "the render ended before it could be killed"
-    proc.kill()
-    proc.wait()
-    assert work in os.listdir(tmp_path)  # the kill left its work folder
+    # the writing lasts a few milliseconds: on a loaded machine this loop may not see it before
+    # the render ends, so it tries again (each try from the old outputs)
+    for _attempt in range(20):
+        old_outputs(tmp_path)
+        proc = subprocess.Popen(render_command(tmp_path / "laugh"), cwd=ROOT)
+        work = None
+        while proc.poll() is None and work is None:  # kill once the first output is written
+            for name in os.listdir(tmp_path):
+                if name.startswith(".") and os.path.exists(tmp_path / name / "new-0.fap"):
+                    work = name
+            time.sleep(0.0005)
+        proc.kill()
+        proc.wait()
+        if work is not None and work in os.listdir(tmp_path):  # killed while writing
+            break
+    else:
+        pytest.fail("in 20 renders, none could be killed while it was writing")
     subprocess.run(render_command(tmp_path / "laugh"), check=True, cwd=ROOT)
     assert contents(tmp_path) == reference
 
