@@ -217,11 +217,16 @@ class _StepCosts:
     When the candidates in use are few enough, the distances between all of them are computed
     once and each block is gathered from that table (the 3600 targets x 100 x 100 candidates of
     100 laughs share the shipped model's 1462 segments: a table of 2.1 million distances against
-    36 million in the blocks); otherwise each block is one batched matrix product. Both compute
-    every distance with the same float32 operations from the same operands. When most of the
-    database is in use, the table holds all of its segments and is kept in the database's
+    36 million in the blocks); otherwise each block is one batched matrix product. When most of
+    the database is in use, the table holds all of its segments and is kept in the database's
     :attr:`~laughsynth.face.segments.SegmentDatabase.selection_cache` for the next search (a
     process that renders many laughs with one model makes it once).
+
+    The ways do the same float32 operations on the same operands, but BLAS sums one large
+    product and a batch of small ones in different orders: their distances differ in the last
+    bits (by up to 1e-4 here, for distances of 1 to 10). Which way a search takes depends on
+    its input and on whether a table was kept, so a near tie could go either way; with the
+    shipped model none did in 1,070 (laugh, seed) searches run both ways.
     """
 
     #: Largest table of distances (segments in use) kept: 4096^2 float32 = 64 MiB.
