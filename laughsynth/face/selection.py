@@ -205,7 +205,9 @@ def _distances(ends32, starts32, end_sq, start_sq, previous, following) -> np.nd
     ``following`` (F,), float32, shape (P, F): ``|e|^2 + |s|^2 - 2 e.s``, one matrix product
     instead of a (P, F, d) temporary."""
     squared = end_sq[previous][..., :, None] + start_sq[following][..., None, :]
-    squared -= 2.0 * np.matmul(ends32[previous], np.swapaxes(starts32[following], -1, -2))
+    products = np.matmul(ends32[previous], np.swapaxes(starts32[following], -1, -2))
+    products *= 2.0  # in place: a fresh array of a block's size costs its page faults
+    squared -= products
     return np.sqrt(np.maximum(squared, 0.0, out=squared), out=squared)
 
 
@@ -298,7 +300,9 @@ class _StepCosts:
             return np.take(self.table, index, mode="wrap")
         distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
                               self.candidates[first - 1:stop - 1], self.candidates[first:stop])
-        return np.ascontiguousarray((self.w_cont * distance).transpose(0, 2, 1))
+        if self.w_cont != 1.0:
+            distance *= self.w_cont
+        return np.ascontiguousarray(distance.transpose(0, 2, 1))
 
 
 def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:
