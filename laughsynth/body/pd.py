@@ -191,18 +191,26 @@ def follow(target, fps: float, gains: PDGains) -> np.ndarray:
     if n == 0:
         return np.zeros(0)
     phi, gamma_prev, gamma_cur = _discretize(gains, check_positive(fps, "fps"))
-    # the recursion on plain floats: a 2x2 numpy product per frame costs ~20x more
+    return np.fromiter(_recursion(u.tolist(), phi, gamma_prev, gamma_cur), float, count=n)
+
+
+def _recursion(values: list, phi, gamma_prev, gamma_cur):
+    """Yield the angle of every frame of ``follow`` (frame 0 first) for the target ``values``.
+
+    The recursion runs on plain Python floats (a 2x2 numpy product per frame costs ~20x more),
+    each frame's target pair from zipped lists and the angles straight into ``np.fromiter``:
+    no list of the results is built. The sums keep their order, term by term: the same bits
+    as the recurrence written out.
+    """
     (a, b), (c, d) = phi.tolist()
     p0, p1 = gamma_prev.tolist()
     c0, c1 = gamma_cur.tolist()
-    values = u.tolist()
     angle = rate = 0.0  # at rest: angle 0, angular velocity 0
-    out = [0.0] * n
-    for k in range(1, n):
-        angle, rate = (a * angle + b * rate + p0 * values[k - 1] + c0 * values[k],
-                       c * angle + d * rate + p1 * values[k - 1] + c1 * values[k])
-        out[k] = angle
-    return np.array(out)
+    yield angle
+    for prev, cur in zip(values, values[1:]):
+        angle, rate = (a * angle + b * rate + p0 * prev + c0 * cur,
+                       c * angle + d * rate + p1 * prev + c1 * cur)
+        yield angle
 
 
 def _angles(values, name: str, columns: str) -> np.ndarray:
