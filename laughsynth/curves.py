@@ -11,31 +11,38 @@ from __future__ import annotations
 import numpy as np
 
 
-def _slopes(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Fritsch-Carlson slopes at the knots: weighted harmonic means, 0 at local extrema."""
-    h = np.diff(x)
-    delta = np.diff(y) / h
-    n = x.size
-    slopes = np.zeros(n)
-    if n == 2:
-        slopes[:] = delta[0]
-        return slopes
-    w1 = 2 * h[1:] + h[:-1]
-    w2 = h[1:] + 2 * h[:-1]
-    same_sign = (delta[:-1] * delta[1:]) > 0
+def _slopes(x: np.ndarray, y: np.ndarray, first: np.ndarray, last: np.ndarray) -> np.ndarray:
+    """Fritsch-Carlson slopes at the knots: weighted harmonic means, 0 at local extrema.
+
+    ``x`` and ``y`` hold the knots of many curves one after the other, curve ``k`` from index
+    ``first[k]`` to ``last[k]``. Each slope is the same arithmetic on the same numbers as for its
+    curve alone (element by element); the differences that straddle two curves are computed
+    along with the others and never used.
+    """
     with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.diff(x)
+        delta = np.diff(y) / h
+        w1 = 2 * h[1:] + h[:-1]
+        w2 = h[1:] + 2 * h[:-1]
+        same_sign = (delta[:-1] * delta[1:]) > 0
         harmonic = (w1 + w2) / (w1 / delta[:-1] + w2 / delta[1:])
-    slopes[1:-1] = np.where(same_sign, harmonic, 0.0)
-    for end, (h0, h1, d0, d1) in ((0, (h[0], h[1], delta[0], delta[1])),
-                                  (-1, (h[-1], h[-2], delta[-1], delta[-2]))):
-        # the three-point end condition of scipy's PCHIP, kept monotone
-        slope = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1)
-        if np.sign(slope) != np.sign(d0):
-            slope = 0.0
-        elif np.sign(d0) != np.sign(d1) and abs(slope) > abs(3 * d0):
-            slope = 3 * d0
-        slopes[end] = slope
+    slopes = np.zeros(x.size)
+    slopes[1:-1] = np.where(same_sign, harmonic, 0.0)  # the inner knots; the ends follow
+    wide = last - first >= 2
+    starts, stops = first[wide], last[wide]
+    slopes[starts] = _end_slope(h[starts], h[starts + 1], delta[starts], delta[starts + 1])
+    slopes[stops] = _end_slope(h[stops - 1], h[stops - 2], delta[stops - 1], delta[stops - 2])
+    two = first[~wide]  # a curve of two knots: the secant at both
+    slopes[two] = slopes[two + 1] = delta[two]
     return slopes
+
+
+def _end_slope(h0, h1, d0, d1) -> np.ndarray:
+    """The three-point end condition of scipy's PCHIP, kept monotone (one value per curve end:
+    ``h0``, ``d0`` the end interval's width and secant, ``h1``, ``d1`` its neighbour's)."""
+    slope = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1)
+    overshoot = (np.sign(d0) != np.sign(d1)) & (np.abs(slope) > np.abs(3 * d0))
+    return np.where(np.sign(slope) != np.sign(d0), 0.0, np.where(overshoot, 3 * d0, slope))
 
 
 def monotone_cubic(x, y, xq, extrapolate: str = "linear") -> tuple[np.ndarray, np.ndarray]:
@@ -71,30 +78,35 @@ def monotone_cubics(curves, queries) -> tuple[np.ndarray, np.ndarray]:
     (flattened), with the arithmetic of :func:`monotone_cubic` query by query: what many short
     curves (the pulse bouts of a long laugh) cost is one set of array operations, not one per
     curve."""
-    knots, knot_values, knot_slopes, intervals, flats, firsts, lasts = ([] for _ in range(7))
-    base = 0
+    knots, knot_values, counts, flats = [], [], [], []
     for (x, y), xq in zip(curves, queries):
         x = np.asarray(x, dtype=float)
         y = np.asarray(y, dtype=float)
-        if x.ndim != 1 or x.size < 2 or x.shape != y.shape or np.any(np.diff(x) <= 0):
-            raise ValueError("monotone_cubic needs >= 2 strictly increasing knots with one value "
-                             "each")
+        if x.ndim != 1 or x.size < 2 or x.shape != y.shape:
+            _refuse()
         flat = np.asarray(xq, dtype=float).reshape(-1)
         knots.append(x)
         knot_values.append(y)
-        knot_slopes.append(_slopes(x, y))
-        local = np.clip(np.searchsorted(x, flat, side="right") - 1, 0, x.size - 2)
-        intervals.append(local + base)
+        counts.append(np.searchsorted(x, flat, side="right"))  # knots at or before each query
         flats.append(flat)
-        # the first and last knot of each query's curve, for the extrapolation
-        firsts.append(np.full(flat.size, base))
-        lasts.append(np.full(flat.size, base + x.size - 1))
-        base += x.size
     if not knots:
         return np.zeros(0), np.zeros(0)
-    x, y, slopes = (np.concatenate(parts) for parts in (knots, knot_values, knot_slopes))
-    i, flat = np.concatenate(intervals), np.concatenate(flats)
-    first, last = np.concatenate(firsts), np.concatenate(lasts)
+    # every curve's knots one after the other: the rest is array arithmetic on all of them
+    x, y, flat = (np.concatenate(parts) for parts in (knots, knot_values, flats))
+    sizes = np.array([knot.size for knot in knots])
+    first = np.cumsum(sizes) - sizes
+    last = first + sizes - 1
+    inner = np.ones(x.size - 1, dtype=bool)
+    inner[last[:-1]] = False  # the steps from one curve's last knot to the next one's first
+    if np.any(np.diff(x)[inner] <= 0):
+        _refuse()
+    slopes = _slopes(x, y, first, last)
+    per_query = np.array([f.size for f in flats])
+    base = np.repeat(first, per_query)
+    # the interval of each query, the end ones extended outwards
+    i = base + np.clip(np.concatenate(counts) - 1, 0, np.repeat(sizes, per_query) - 2)
+    # the first and last knot of each query's curve, for the extrapolation
+    first, last = base, np.repeat(last, per_query)
     h = x[i + 1] - x[i]
     s = (flat - x[i]) / h
     h00 = (1 + 2 * s) * (1 - s) ** 2
@@ -112,3 +124,7 @@ def monotone_cubics(curves, queries) -> tuple[np.ndarray, np.ndarray]:
     values = np.where(after, y[last] + slopes[last] * (flat - x[last]), values)
     derivs = np.where(before, slopes[first], np.where(after, slopes[last], derivs))
     return values, derivs
+
+
+def _refuse():
+    raise ValueError("monotone_cubic needs >= 2 strictly increasing knots with one value each")
