@@ -89,7 +89,14 @@ class Transcript:
                 out.append(Segment(cursor, start, "sil", False, ""))
             else:
                 start = cursor
-            out.append(Segment(start, seg.end, seg.phoneme, bool(seg.inhaled), seg.label))
+            if (type(seg) is Segment and type(seg.inhaled) is bool and start == seg.start
+                    and start != 0.0):
+                # already the segment it would become: kept, not built again (most are, and
+                # building a frozen dataclass is most of this loop's time); a zero start is
+                # rebuilt, as 0.0 == -0.0
+                out.append(seg)
+            else:
+                out.append(Segment(start, seg.end, seg.phoneme, bool(seg.inhaled), seg.label))
             cursor = seg.end
         return cls(tuple(out), src)
 
