@@ -45,15 +45,19 @@ def hold_smile(track: Track, activity, fps: float) -> Track:
                      np.exp(-1.0 / (RELAX_DECAY_S * fps))).tolist()
     values = track.values.copy()
     for column, ident in enumerate(track.ids):
-        if ident not in SMILE_FAPS:
-            continue
-        series = values[:, column].tolist()
-        held = 0.0
-        for k, (value, factor) in enumerate(zip(series, decay)):
-            held *= factor
-            # max(value, held) without the call: value unless held is larger (ties keep value)
-            if not held > value:
-                held = value
-            series[k] = held
-        values[:, column] = series
+        if ident in SMILE_FAPS:
+            values[:, column] = np.fromiter(_peak_hold(values[:, column].tolist(), decay),
+                                            float, count=track.n_frames)
     return Track(track.kind, track.ids, values)
+
+
+def _peak_hold(series: list, decay: list):
+    """Yield each frame's held value: the frame's own, or the previous held one times the
+    frame's decay when that is larger (plain floats, straight into ``np.fromiter``)."""
+    held = 0.0
+    for value, factor in zip(series, decay):
+        held *= factor
+        # max(value, held) without the call: value unless held is larger (ties keep value)
+        if not held > value:
+            held = value
+        yield held
