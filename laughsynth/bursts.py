@@ -29,6 +29,7 @@ so a quietly recorded guffaw still reads as stronger than a giggle (see its docs
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,6 +61,11 @@ LOUDNESS_WEIGHT = 0.3
 CONTRAST_WEIGHT = 0.4
 PULSES_WEIGHT = 0.3
 _SIL = PHONEME_INDEX["sil"]
+#: The bursts found last: (a weak reference to the transcript, max_pause_s, its bursts). A render
+#: asks for one transcript's bursts four times (intensity, the burst rate twice, the pulses); a
+#: transcript is immutable, and the weak reference tells the same object from a new one made at
+#: a recycled address.
+_last_bursts: tuple = (None, None, ())
 
 
 @dataclass(frozen=True)
@@ -85,31 +91,6 @@ def _check_pause(max_pause_s: float) -> float:
     return pause
 
 
-def _bout_numbers(transcript: Transcript, max_pause_s: float) -> list[int | None]:
-    """The bout of every segment (None outside bouts: silences, inhalations)."""
-    numbers: list[int | None] = []
-    bout = -1
-    open_bout = False
-    silence_s = 0.0  # consecutive silences add up (gap filling can split one pause in two)
-    for seg in transcript.segments:
-        if seg.phoneme == "sil":
-            silence_s += seg.duration
-            if silence_s >= max_pause_s:
-                open_bout = False
-            numbers.append(None)
-            continue
-        silence_s = 0.0
-        if seg.inhaled:
-            open_bout = False
-            numbers.append(None)
-        else:
-            if not open_bout:
-                bout += 1
-                open_bout = True
-            numbers.append(bout)
-    return numbers
-
-
 def find_bursts(transcript: Transcript, max_pause_s: float = DEFAULT_MAX_PAUSE_S) -> list[Burst]:
     """Every burst of a transcript, in time order, with its bout number.
 
@@ -123,19 +104,38 @@ def find_bursts(transcript: Transcript, max_pause_s: float = DEFAULT_MAX_PAUSE_S
     -------
     list of Burst
     """
+    global _last_bursts
     pause = _check_pause(max_pause_s)
-    segments = transcript.segments
-    bouts = _bout_numbers(transcript, pause)
+    held, held_pause, held_bursts = _last_bursts
+    if held is not None and held() is transcript and held_pause == pause:
+        return list(held_bursts)
     bursts: list[Burst] = []
-    for i, seg in enumerate(segments):
-        if seg.phoneme not in VOCALIC or seg.inhaled:
-            continue
-        start = seg.start
-        if i > 0:
-            previous = segments[i - 1]
-            if previous.phoneme in BURST_ONSETS and not previous.inhaled:
-                start = previous.start
-        bursts.append(Burst(float(start), float(seg.end), int(bouts[i])))
+    # one pass numbers the bouts and finds the bursts
+    bout = -1
+    open_bout = False
+    silence_s = 0.0  # consecutive silences add up (gap filling can split one pause in two)
+    onset = None  # the segment just before, when it is an exhaled onset
+    for seg in transcript.segments:
+        phoneme = seg.phoneme
+        if phoneme == "sil":
+            silence_s += seg.duration
+            if silence_s >= pause:
+                open_bout = False
+        else:
+            silence_s = 0.0
+            if seg.inhaled:
+                open_bout = False
+            else:
+                if not open_bout:
+                    bout += 1
+                    open_bout = True
+                if phoneme in VOCALIC:
+                    start = seg.start if onset is None else onset.start
+                    bursts.append(Burst(float(start), float(seg.end), bout))
+        onset = seg if phoneme in BURST_ONSETS and not seg.inhaled else None
+    if isinstance(transcript, Transcript) and isinstance(transcript.segments, tuple):
+        # (segments in a list could change later: not remembered)
+        _last_bursts = (weakref.ref(transcript), pause, tuple(bursts))
     return bursts
 
 

@@ -197,3 +197,14 @@ def test_consecutive_silences_add_up_to_a_pause():
     whole = build([*ha(3, 0.2), ("sil", 0.5), *ha(3, 0.25)])
     assert [b.bout for b in find_bursts(split)] == [b.bout for b in find_bursts(whole)]
     assert burst_rate_hz(split) == pytest.approx(burst_rate_hz(whole))
+
+
+def test_bursts_asked_again_are_the_same_in_a_new_list_and_follow_the_pause():
+    transcript = build([*ha(2, 0.2), ("sil", 0.5), *ha(2, 0.2)])
+    first = find_bursts(transcript)
+    first.clear()  # the caller's list: what the next call returns is its own
+    again = find_bursts(transcript)
+    assert [b.bout for b in again] == [0, 0, 1, 1]
+    assert [b.bout for b in find_bursts(transcript, max_pause_s=1.0)] == [0, 0, 0, 0]
+    twin = build([*ha(2, 0.2), ("sil", 0.5), *ha(2, 0.2)])  # equal, but another transcript
+    assert find_bursts(twin) == again
