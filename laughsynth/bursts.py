@@ -37,7 +37,7 @@ import numpy as np
 from .arrays import median, percentile
 from .errors import InputError
 from .phonemes import BURST_ONSETS, PHONEME_INDEX, VOCALIC
-from .timeline import time_span
+from .timeline import time_spans
 from .transcript import Transcript
 
 #: A silence at least this long (seconds) ends a bout.
@@ -205,10 +205,11 @@ def laughter_activity(transcript: Transcript, fps: float, n_frames: int,
     """1.0 on the frames inside a laughter episode (its short pauses included), else 0.0."""
     times = np.arange(int(n_frames)) / float(fps)
     active = np.zeros(times.shape)
-    for episode in laughter_episodes(transcript, min_silence_s):
-        # bisection on the frame grid: the cost grows with the frames, not episodes x frames
-        active[time_span(times, episode.segments[0].start, episode.segments[-1].end,
-                         ordered=True)] = 1.0
+    episodes = laughter_episodes(transcript, min_silence_s)
+    # bisection on the frame grid: the cost grows with the frames, not episodes x frames
+    for span in time_spans(times, [episode.segments[0].start for episode in episodes],
+                           [episode.segments[-1].end for episode in episodes], ordered=True):
+        active[span] = 1.0
     return active
 
 

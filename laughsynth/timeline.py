@@ -51,6 +51,24 @@ def time_span(times_s: np.ndarray, start_s: float, stop_s: float, *, closed: boo
     return slice(first, max(first, last))
 
 
+def time_spans(times_s: np.ndarray, starts_s, stops_s, *, closed: bool = False,
+               ordered: bool | None = None) -> list:
+    """:func:`time_span` of each ``(start, stop)`` pair of ``starts_s`` and ``stops_s``: the same
+    indices, found for all the pairs by one bisection call each side when the times are in order
+    (a long laugh has thousands of bouts, and numpy's per-call overhead is most of their cost).
+    """
+    times_s = np.asarray(times_s, dtype=float)
+    if ordered is None:
+        ordered = is_ordered(times_s)
+    if not ordered:
+        return [time_span(times_s, start, stop, closed=closed, ordered=False)
+                for start, stop in zip(starts_s, stops_s)]
+    firsts = np.searchsorted(times_s, np.asarray(starts_s, dtype=float), side="left").tolist()
+    lasts = np.searchsorted(times_s, np.asarray(stops_s, dtype=float),
+                            side="right" if closed else "left").tolist()
+    return [slice(first, max(first, last)) for first, last in zip(firsts, lasts)]
+
+
 def is_ordered(times_s: np.ndarray) -> bool:
     """``times_s`` (1-D) is non-decreasing, NaN-free: :func:`time_span` may bisect it."""
     times_s = np.asarray(times_s, dtype=float)

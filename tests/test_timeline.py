@@ -16,6 +16,8 @@ from laughsynth.timeline import (
     frame_gains,
     frame_times,
     n_frames_for,
+    time_span,
+    time_spans,
 )
 
 
@@ -77,3 +79,17 @@ def test_apply_fade_multiplies_every_track_and_refuses_non_finite_values():
     broken.add("a", Track("fap", (3,), [[np.nan], [0.0]]))
     with pytest.raises(InputError, match="non-finite values for the a track"):
         apply_fade(broken, end_s=1.0)
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_time_spans_are_the_time_span_of_each_pair_on_ordered_and_unordered_times(closed):
+    rng = np.random.default_rng(4)
+    grid = frame_times(200, 25.0)
+    starts = np.concatenate([rng.uniform(-1.0, 9.0, 40), grid[[0, 17, 199]]])
+    stops = starts + rng.uniform(-0.5, 2.0, starts.size)  # some pairs empty
+    for times in (grid, rng.permutation(grid)):
+        spans = time_spans(times, starts, stops, closed=closed)
+        for span, start, stop in zip(spans, starts, stops):
+            expected = time_span(times, start, stop, closed=closed)
+            np.testing.assert_array_equal(times[span], times[expected])
+

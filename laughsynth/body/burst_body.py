@@ -43,7 +43,7 @@ import numpy as np
 
 from ..arrays import sorted_unique
 from ..bursts import DEFAULT_MAX_PAUSE_S, burst_rate_hz, display_gain, laughter_activity
-from ..timeline import Track, frame_times, is_ordered, time_span
+from ..timeline import Track, frame_times, is_ordered, time_spans
 from ..transcript import Transcript
 from ..validation import check_nonnegative, check_number, check_unit_interval
 from .control import DEFAULT_RAMP_S, raised_cosine_step
@@ -227,8 +227,8 @@ class BurstBody:
         ordered = is_ordered(flat)
         # each bout on its own frames only: the cost grows with the duration, not with the
         # number of bouts times the number of frames
-        spans = [time_span(flat, bout.start_s, bout.end_s, closed=True, ordered=ordered)
-                 for bout in self.bouts]
+        spans = time_spans(flat, [bout.start_s for bout in self.bouts],
+                           [bout.end_s for bout in self.bouts], closed=True, ordered=ordered)
         rises = bouts_displacement(self.bouts, [flat[span] for span in spans], self.fps)
         for span, rise in zip(spans, rises):  # in bout order, as overlapping bouts add up
             out_flat[span] += rise
@@ -265,12 +265,15 @@ def _runs_and_inhalations(transcript: Transcript, bouts, weights_by_bout, times)
     inhalations."""
     run = np.zeros(times.shape)
     ordered = is_ordered(times)
-    for bout, weight in zip(bouts, weights_by_bout):
-        run[time_span(times, bout.start_s, bout.end_s, closed=True, ordered=ordered)] = weight
+    spans = time_spans(times, [bout.start_s for bout in bouts], [bout.end_s for bout in bouts],
+                       closed=True, ordered=ordered)
+    for span, weight in zip(spans, weights_by_bout):
+        run[span] = weight
     inhale = np.zeros(times.shape)
-    for seg in transcript.segments:
-        if seg.inhaled:
-            inhale[time_span(times, seg.start, seg.end, ordered=ordered)] = 1.0
+    inhaled = [seg for seg in transcript.segments if seg.inhaled]
+    for span in time_spans(times, [seg.start for seg in inhaled], [seg.end for seg in inhaled],
+                           ordered=ordered):
+        inhale[span] = 1.0
     return run, inhale
 
 
