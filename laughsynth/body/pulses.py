@@ -83,25 +83,49 @@ def find_pulses(transcript: Transcript, envelope_db, step_s: float,
         Silences at least this long split bouts.
     """
     envelope = np.asarray(envelope_db, dtype=float)
-    pulses = []
-    for burst in find_bursts(transcript, max_pause_s):
-        vowel_middle = 0.5 * (burst.start_s + burst.end_s)
-        first = max(int(math.floor(burst.start_s / step_s)), 0)
-        last = min(int(math.ceil(burst.end_s / step_s)), envelope.size - 1)
-        time, level = vowel_middle, float("nan")
-        if last - first >= 2:
-            window = envelope[first: last + 1]
-            k = int(np.argmax(window))
-            edges = max(window[0], window[-1])
-            if 0 < k < window.size - 1 and window[k] - edges >= PEAK_PROMINENCE_DB:
-                time, level = (first + k) * step_s, float(window[k])
-            else:
-                level = float(np.max(window))
-        elif envelope.size:
-            index = min(int(round(vowel_middle / step_s)), envelope.size - 1)
-            level = float(envelope[index])
-        pulses.append(Pulse(float(time), level, burst.bout))
-    return tuple(pulses)
+    bursts = find_bursts(transcript, max_pause_s)
+    starts = np.array([burst.start_s for burst in bursts], dtype=float)
+    ends = np.array([burst.end_s for burst in bursts], dtype=float)
+    middles = 0.5 * (starts + ends)
+    times, levels = middles.copy(), np.full(middles.shape, np.nan)
+    # the envelope frames each burst spans; bursts over at least three frames look for a peak
+    first = np.maximum(np.floor(starts / step_s).astype(np.int64), 0)
+    last = np.minimum(np.ceil(ends / step_s).astype(np.int64), envelope.size - 1)
+    wide = last - first >= 2
+    if wide.any():
+        found, frames, levels[wide] = _window_peaks(envelope, first[wide], last[wide])
+        times[np.flatnonzero(wide)[found]] = frames[found] * step_s
+    narrow = ~wide
+    if envelope.size and narrow.any():  # the envelope at the vowel's middle
+        index = np.minimum(np.rint(middles[narrow] / step_s).astype(np.int64), envelope.size - 1)
+        levels[narrow] = envelope[index]
+    return tuple(Pulse(time, level, burst.bout)
+                 for time, level, burst in zip(times.tolist(), levels.tolist(), bursts))
+
+
+def _window_peaks(envelope: np.ndarray, first: np.ndarray, last: np.ndarray):
+    """(found, frame, level) of each window ``envelope[first:last + 1]`` (>= 3 frames).
+
+    A window holds a peak when its largest value (the first of equal ones, as ``np.argmax``
+    finds it) lies inside it and stands :data:`PEAK_PROMINENCE_DB` above the higher of its two
+    edges: ``frame`` is then that value's envelope frame and ``level`` the value; otherwise the
+    level is the window's maximum. All the windows in one set of array operations: a long laugh
+    has thousands of bursts.
+    """
+    sizes = last - first + 1
+    offsets = np.cumsum(sizes) - sizes
+    # every window's frames, one window after the other
+    index = np.arange(sizes.sum()) - np.repeat(offsets - first, sizes)
+    values = envelope[index]
+    top = np.maximum.reduceat(values, offsets)
+    # the first position holding the maximum, or the first NaN (np.argmax's answer)
+    holds = np.flatnonzero((values == np.repeat(top, sizes)) | np.isnan(values))
+    k = holds[np.searchsorted(holds, offsets)] - offsets
+    left, right = values[offsets], values[offsets + sizes - 1]
+    edges = np.where(right > left, right, left)  # max(left, right) as Python's max orders NaN
+    peak = values[offsets + k]
+    found = (k > 0) & (k < sizes - 1) & (peak - edges >= PEAK_PROMINENCE_DB)
+    return found, (first + k).astype(float), np.where(found, peak, top)
 
 
 def loudness_weights(levels_db) -> np.ndarray:
