@@ -182,7 +182,8 @@ def laughter_episodes(transcript: Transcript,
         if seg.phoneme == "sil":
             silences.append(seg)
             continue
-        if current and sum(x.duration for x in silences) < pause:
+        # (most sounds follow a sound: no pause to add up)
+        if current and (sum(x.duration for x in silences) if silences else 0.0) < pause:
             current.extend(silences)  # a short pause stays inside the episode
         elif current:
             episodes.append(current)
