@@ -217,28 +217,30 @@ def bouts_displacement(bouts, times, fps: float | None = None) -> list[np.ndarra
     one by one, their cost is numpy's per-call overhead.
     """
     times = [np.asarray(t, dtype=float).reshape(-1) for t in times]
+    if not bouts:
+        return []
     actives = [(t >= bout.start_s) & (t <= bout.end_s) for bout, t in zip(bouts, times)]
     inside = [t[active] for t, active in zip(times, actives)]
     phase, rate = monotone_cubics([(b.knots_s, b.knot_phases) for b in bouts], inside)
     shape = 0.5 * (1.0 - np.cos(phase))
     gain = frame_rate_gain(rate / (2 * np.pi), fps)
-    varying = [k for k, bout in enumerate(bouts) if bout.peaks_s.size > 1]
-    amplitude, _ = monotone_cubics(
-        [(bouts[k].peaks_s, bouts[k].amplitudes) for k in varying],
-        [np.clip(inside[k], bouts[k].peaks_s[0], bouts[k].peaks_s[-1]) for k in varying])
-    amplitude_starts = dict(zip(varying, np.cumsum([0] + [inside[k].size for k in varying])))
-    out, start = [], 0
-    for k, (bout, t, active) in enumerate(zip(bouts, times, actives)):
-        n = inside[k].size
+    # A(t) at all the bouts' times at once: a one-pulse bout's amplitude throughout, the
+    # others' curves through their pulses, held before the first and after the last
+    sizes = [t.size for t in inside]
+    level = np.repeat([float(bout.amplitudes[0]) for bout in bouts], sizes)
+    varying = np.repeat([bout.peaks_s.size > 1 for bout in bouts], sizes)
+    lows = np.repeat([float(bout.peaks_s[0]) for bout in bouts], sizes)
+    highs = np.repeat([float(bout.peaks_s[-1]) for bout in bouts], sizes)
+    held = np.clip(np.concatenate(inside), lows, highs)[varying]
+    curves = [(bout.peaks_s, bout.amplitudes) for bout in bouts if bout.peaks_s.size > 1]
+    counts = [n for n, bout in zip(sizes, bouts) if bout.peaks_s.size > 1]
+    level[varying], _ = monotone_cubics(curves, np.split(held, np.cumsum(counts)[:-1]))
+    rises = np.split(level * gain * shape, np.cumsum(sizes)[:-1])
+    out = []
+    for t, active, rise in zip(times, actives, rises):
         displacement = np.zeros(t.shape)
-        if n:
-            if k in amplitude_starts:
-                level = amplitude[amplitude_starts[k]:amplitude_starts[k] + n]
-            else:  # one pulse: its amplitude throughout
-                level = np.full(n, float(bout.amplitudes[0]))
-            displacement[active] = level * gain[start:start + n] * shape[start:start + n]
+        displacement[active] = rise
         out.append(displacement)
-        start += n
     return out
 
 
