@@ -257,25 +257,25 @@ def build(records, path: Path, extra_labels, unknown, phonemes=None) -> Transcri
     mapping: dict[str, tuple[str, bool | None]] = {}
     previous_end = 0.0
     previous_where = ""
-    for k, rec in enumerate(records):
-        if not (math.isfinite(rec.start) and math.isfinite(rec.end)):
-            raise InputError(f"{rec.where}: non-finite time", path)
-        if rec.end <= rec.start:
+    for k, (start, end, label, where, stated) in enumerate(records):  # Record's fields
+        if not (math.isfinite(start) and math.isfinite(end)):
+            raise InputError(f"{where}: non-finite time", path)
+        if end <= start:
             raise InputError(
-                f"{rec.where}: end {rec.end:g} s is not after start {rec.start:g} s "
-                f"(label {shown(rec.label)})",
+                f"{where}: end {end:g} s is not after start {start:g} s "
+                f"(label {shown(label)})",
                 path,
             )
-        if k > 0 and rec.start < previous_end - GAP_TOLERANCE_S:
+        if k > 0 and start < previous_end - GAP_TOLERANCE_S:
             raise InputError(
-                f"{rec.where}: starts at {rec.start:g} s, before the previous segment "
+                f"{where}: starts at {start:g} s, before the previous segment "
                 f"({previous_where}) ends at {previous_end:g} s: segments must be sorted and "
                 "must not overlap",
                 path,
             )
-        if k == 0 and rec.start < -GAP_TOLERANCE_S:
-            raise InputError(f"{rec.where}: starts before 0 s ({rec.start:g} s)", path)
-        if rec.end <= previous_end:
+        if k == 0 and start < -GAP_TOLERANCE_S:
+            raise InputError(f"{where}: starts before 0 s ({start:g} s)", path)
+        if end <= previous_end:
             # an overlap within the tolerance (or a start within it before 0 s) is closed by
             # starting at the previous end, which must leave the segment a positive duration
             if k == 0:
@@ -283,18 +283,18 @@ def build(records, path: Path, extra_labels, unknown, phonemes=None) -> Transcri
             else:
                 problem = (f"not after the previous segment ({previous_where}), which ends at "
                            f"{previous_end:g} s")
-            raise InputError(f"{rec.where}: ends at {rec.end:g} s, {problem}", path)
-        text = rec.label if phonemes is None or phonemes[k] is None else phonemes[k]
+            raise InputError(f"{where}: ends at {end:g} s, {problem}", path)
+        text = label if phonemes is None or phonemes[k] is None else phonemes[k]
         mapped = mapping.get(text)  # a laugh repeats a handful of labels
         if mapped is None:
             try:
                 mapped = mapping[text] = map_label(text, extra_labels, unknown)
             except InputError as err:
-                raise InputError(f"{rec.where}: {err}", path) from None
+                raise InputError(f"{where}: {err}", path) from None
         phoneme, implied = mapped
-        inhaled = resolve_inhaled(phoneme, rec.inhaled, implied)
-        segments.append(Segment(rec.start, rec.end, phoneme, inhaled, rec.label.strip()))
-        previous_end, previous_where = rec.end, rec.where
+        inhaled = resolve_inhaled(phoneme, stated, implied)
+        segments.append(Segment(start, end, phoneme, inhaled, label.strip()))
+        previous_end, previous_where = end, where
     return Transcript.from_segments(segments, source=path, gap_tolerance_s=GAP_TOLERANCE_S)
 
 
