@@ -140,11 +140,13 @@ def _apply_corrections(out: np.ndarray, firsts, stops, alpha, beta, n_ramp: int)
     corrected = out.copy()
     lengths = stops - firsts
     last = lengths.size - 1
+    # a phoneme of one frame takes the mean of the corrections it has: alpha unless it is the
+    # first piece, beta unless the last (np.mean over the stacked corrections, as per piece)
     ones = np.flatnonzero(lengths == 1)
-    for j in ones:  # rare: a phoneme of one frame
-        parts = [c for c, on in ((alpha[j], j > 0), (beta[j], j < last)) if on]
-        if parts:
-            corrected[firsts[j]] += np.mean(parts, axis=0)
+    for has_alpha, has_beta in ((True, True), (True, False), (False, True)):
+        pieces = ones[((ones > 0) == has_alpha) & ((ones < last) == has_beta)]
+        parts = [c[pieces] for c, on in ((alpha, has_alpha), (beta, has_beta)) if on]
+        corrected[firsts[pieces]] += np.mean(parts, axis=0)
     # weights[r, i]: the ramp of r frames, _raised_cosine(r)[i], as the per-piece code took it
     weights = np.zeros((n_ramp + 1, n_ramp + 1))
     for ramp_len in range(1, n_ramp + 1):
