@@ -46,6 +46,7 @@ FAP 49 -> BAP 49 torsion, FAP 50 -> BAP 48 roll), by the same three sign argumen
 from __future__ import annotations
 
 import functools
+import itertools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -195,21 +196,24 @@ def follow(target, fps: float, gains: PDGains) -> np.ndarray:
 
 
 def _recursion(values: list, phi, gamma_prev, gamma_cur):
-    """Yield the angle of every frame of ``follow`` (frame 0 first) for the target ``values``.
+    """Yield the angle of every frame of ``follow`` (frame 0 first) for the target ``values``
+    (a non-empty list).
 
     The recursion runs on plain Python floats (a 2x2 numpy product per frame costs ~20x more),
-    each frame's target pair from zipped lists and the angles straight into ``np.fromiter``:
-    no list of the results is built. The sums keep their order, term by term: the same bits
-    as the recurrence written out.
+    the previous frame's target carried over from one frame to the next and the angles straight
+    into ``np.fromiter``: no list of the results is built. The sums keep their order, term by
+    term: the same bits as the recurrence written out.
     """
     (a, b), (c, d) = phi.tolist()
     p0, p1 = gamma_prev.tolist()
     c0, c1 = gamma_cur.tolist()
     angle = rate = 0.0  # at rest: angle 0, angular velocity 0
     yield angle
-    for prev, cur in zip(values, values[1:]):
+    prev = values[0]
+    for cur in itertools.islice(values, 1, None):
         angle, rate = (a * angle + b * rate + p0 * prev + c0 * cur,
                        c * angle + d * rate + p1 * prev + c1 * cur)
+        prev = cur
         yield angle
 
 
