@@ -87,7 +87,7 @@ def monotone_cubics(curves, queries) -> tuple[np.ndarray, np.ndarray]:
         flat = np.asarray(xq, dtype=float).reshape(-1)
         knots.append(x)
         knot_values.append(y)
-        counts.append(np.searchsorted(x, flat, side="right"))  # knots at or before each query
+        counts.append(x.searchsorted(flat, side="right"))  # knots at or before each query
         flats.append(flat)
     if not knots:
         return np.zeros(0), np.zeros(0)

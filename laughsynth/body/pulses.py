@@ -234,14 +234,21 @@ def bouts_displacement(bouts, times, fps: float | None = None) -> list[np.ndarra
     held = np.clip(np.concatenate(inside), lows, highs)[varying]
     curves = [(bout.peaks_s, bout.amplitudes) for bout in bouts if bout.peaks_s.size > 1]
     counts = [n for n, bout in zip(sizes, bouts) if bout.peaks_s.size > 1]
-    level[varying], _ = monotone_cubics(curves, np.split(held, np.cumsum(counts)[:-1]))
-    rises = np.split(level * gain * shape, np.cumsum(sizes)[:-1])
+    level[varying], _ = monotone_cubics(curves, _pieces(held, counts))
+    rises = _pieces(level * gain * shape, sizes)
     out = []
     for t, active, rise in zip(times, actives, rises):
         displacement = np.zeros(t.shape)
         displacement[active] = rise
         out.append(displacement)
     return out
+
+
+def _pieces(values: np.ndarray, sizes) -> list[np.ndarray]:
+    """``values`` cut into consecutive pieces of ``sizes`` (views; ``np.split`` costs several
+    times more per piece)."""
+    ends = np.cumsum(sizes).tolist()
+    return [values[end - size:end] for size, end in zip(sizes, ends)]
 
 
 def pulse_bout(peaks_s, amplitudes, single_period_s: float) -> PulseBout:
