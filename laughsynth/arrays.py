@@ -15,13 +15,14 @@ __all__ = ["sorted_unique", "median", "percentile"]
 
 
 def sorted_unique(values) -> np.ndarray:
-    """The distinct values of an integer array, sorted (``np.unique(values)`` for integers).
+    """The distinct values of an array of integers or NaN-free floats, sorted
+    (``np.unique(values)`` for those).
 
     Sorts, then keeps the first of each run of equal values.
 
     Parameters
     ----------
-    values : array_like of int
+    values : array_like of int, or of float without NaN
         Any shape (flattened).
 
     Returns

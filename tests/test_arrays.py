@@ -20,6 +20,14 @@ def test_sorted_unique_is_np_unique(values):
 
 
 @settings(max_examples=300, deadline=None)
+@given(arrays(np.float64, st.integers(0, 80), elements=st.sampled_from([0.04, 0.08, 0.12, 1e-9,
+                                                                        2.5, 1e12])))
+def test_sorted_unique_of_floats_is_np_unique(values):
+    # durations of whole frames: many equal values
+    assert np.array_equal(sorted_unique(values), np.unique(values))
+
+
+@settings(max_examples=300, deadline=None)
 @given(NON_EMPTY)
 def test_median_is_np_median_to_the_bit(values):
     assert median(values) == float(np.median(values))

@@ -135,7 +135,7 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
     memory of the shuffled pools on long inputs).
     """
     pools = {int(key): db.candidates(int(key)) for key in sorted_unique(classes)}
-    pool_durations = {key: db.durations_s[pool] for key, pool in pools.items()}
+    durations_of = {key: _DistinctDurations(db.durations_s[pool]) for key, pool in pools.items()}
     width = max(pool.shape[0] for pool in pools.values())
     if max_candidates is not None:
         width = min(width, max_candidates)
@@ -159,14 +159,50 @@ def _candidate_lists(db, classes, durations, max_candidates, rng):
         for key, local in rows_of.items():
             rows = chunk + local
             order_in_pool = orders[key]
-            pool_costs = np.abs(pool_durations[key][order_in_pool] - durations[rows, None])
-            order = _stable_smallest(pool_costs, width)
+            order, chosen_costs = durations_of[key].stable_cheapest(order_in_pool,
+                                                                    durations[rows], width)
             kept = order.shape[1]
             candidates[rows, :kept] = pools[key][np.take_along_axis(order_in_pool, order, axis=1)]
             candidates[rows, kept:] = pools[key][0]
-            costs[rows, :kept] = np.take_along_axis(pool_costs, order, axis=1)
+            costs[rows, :kept] = chosen_costs
             counts[rows] = kept
     return candidates, costs, counts
+
+
+class _DistinctDurations:
+    """A candidate pool's durations as a few distinct values: captured segments last whole
+    frames, so a pool of hundreds or thousands holds a few dozen durations at most."""
+
+    def __init__(self, durations_s: np.ndarray):
+        self.durations_s = durations_s
+        self.values = sorted_unique(durations_s)
+        index = np.searchsorted(self.values, durations_s)  # each duration is one of the values
+        # a small integer per segment when few enough: numpy sorts those by radix, stably
+        self.index = index.astype(np.uint8) if self.values.size <= 256 else None
+
+    def stable_cheapest(self, shuffled: np.ndarray, targets_s: np.ndarray, k: int):
+        """For each row (a target duration and a shuffled order of the pool), the positions in
+        that order of its ``min(k, size)`` cheapest segments by ``|d - target|``, the first of
+        equal costs first (``np.argsort(costs, axis=1, kind="stable")[:, :k]``), and the costs
+        (s) of those segments."""
+        if self.index is None:
+            costs = np.abs(self.durations_s[shuffled] - targets_s[:, None])
+            order = _stable_smallest(costs, k)
+            return order, np.take_along_axis(costs, order, axis=1)
+        # each distinct duration's cost, then its rank among the row's distinct costs (equal
+        # costs share a rank): sorting the segments' ranks stably sorts their costs stably
+        value_costs = np.abs(self.values[None, :] - targets_s[:, None])
+        by_cost = np.argsort(value_costs, axis=1, kind="stable")
+        sorted_costs = np.take_along_axis(value_costs, by_cost, axis=1)
+        ranks = np.zeros(by_cost.shape, dtype=np.uint8)
+        np.cumsum(sorted_costs[:, 1:] != sorted_costs[:, :-1], axis=1, out=ranks[:, 1:])
+        value_rank = np.empty_like(ranks)
+        np.put_along_axis(value_rank, by_cost, ranks, axis=1)
+        values = self.index[shuffled]
+        order = np.argsort(np.take_along_axis(value_rank, values, axis=1), axis=1,
+                           kind="stable")[:, :k]
+        return order, np.take_along_axis(value_costs, np.take_along_axis(values, order, axis=1),
+                                         axis=1)
 
 
 def _stable_smallest(values: np.ndarray, k: int) -> np.ndarray:

@@ -156,13 +156,20 @@ def test_tie_breaking_does_not_depend_on_how_many_phonemes_are_sorted_at_once(mo
     assert np.array_equal(select_units(db, targets_c, targets_d, max_candidates=4, seed=5), whole)
 
 
-@pytest.mark.parametrize("max_candidates", [1, 4, 11, None])
-def test_candidate_lists_are_each_pools_seeded_permutation_stably_sorted(max_candidates):
+@pytest.mark.parametrize("max_candidates, n_segments, frame_grid", [
+    # pools of 30 segments with 4 durations: many ties, and rows long enough that an unstable
+    # sort would reorder them (numpy sorts rows under 16 by insertion, which is stable)
+    (1, 90, True), (4, 90, True), (11, 90, True), (None, 90, True),
+    # over 256 distinct durations in a pool: the general sort, not the one by small ranks
+    (40, 900, False), (None, 900, False)])
+def test_candidate_lists_are_each_pools_seeded_permutation_stably_sorted(
+        max_candidates, n_segments, frame_grid):
     # the definition, one phoneme at a time: its pool permuted by the seeded stream's next
     # permutation (drawn in phoneme order), stably sorted by duration cost, the first K kept
     rng = np.random.default_rng(11)
-    db, *_ = random_problem(rng, n_segments=30, n_targets=1)
-    db.durations_s[:] = np.round(db.durations_s * 10) / 10  # many ties
+    db, *_ = random_problem(rng, n_segments=n_segments, n_targets=1)
+    if frame_grid:
+        db.durations_s[:] = np.round(db.durations_s * 10) / 10  # many ties
     targets_c, targets_d = rng.integers(1, 4, 25), np.round(rng.uniform(0.1, 0.4, 25), 1)
     candidates, costs, counts = selection._candidate_lists(
         db, targets_c, targets_d, max_candidates, np.random.default_rng(7))
