@@ -29,7 +29,6 @@ so a quietly recorded guffaw still reads as stronger than a giggle (see its docs
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,11 +60,6 @@ LOUDNESS_WEIGHT = 0.3
 CONTRAST_WEIGHT = 0.4
 PULSES_WEIGHT = 0.3
 _SIL = PHONEME_INDEX["sil"]
-#: The bursts found last: (a weak reference to the transcript, max_pause_s, its bursts). A render
-#: asks for one transcript's bursts four times (intensity, the burst rate twice, the pulses); a
-#: transcript is immutable, and the weak reference tells the same object from a new one made at
-#: a recycled address.
-_last_bursts: tuple = (None, None, ())
 
 
 @dataclass(frozen=True)
@@ -104,11 +98,7 @@ def find_bursts(transcript: Transcript, max_pause_s: float = DEFAULT_MAX_PAUSE_S
     -------
     list of Burst
     """
-    global _last_bursts
     pause = _check_pause(max_pause_s)
-    held, held_pause, held_bursts = _last_bursts
-    if held is not None and held() is transcript and held_pause == pause:
-        return list(held_bursts)
     bursts: list[Burst] = []
     # one pass numbers the bouts and finds the bursts
     bout = -1
@@ -133,9 +123,6 @@ def find_bursts(transcript: Transcript, max_pause_s: float = DEFAULT_MAX_PAUSE_S
                     start = seg.start if onset is None else onset.start
                     bursts.append(Burst(float(start), float(seg.end), bout))
         onset = seg if phoneme in BURST_ONSETS and not seg.inhaled else None
-    if isinstance(transcript, Transcript) and isinstance(transcript.segments, tuple):
-        # (segments in a list could change later: not remembered)
-        _last_bursts = (weakref.ref(transcript), pause, tuple(bursts))
     return bursts
 
 
