@@ -99,17 +99,14 @@ def read_lab(
                 f"{line.strip()[:60]!r}",
                 path,
             )
-        if _is_short_digits(fields[0]) and _is_short_digits(fields[1]):  # HTK's own times
-            rows.append((number, float(int(fields[0])), float(int(fields[1])), fields[2]))
-        else:
-            times = []
-            for token in fields[:2]:
-                if _is_short_digits(token):
-                    times.append(float(int(token)))
-                else:
-                    times.append(parse_time(token, f"line {number}", path))
-                    all_integer = all_integer and is_integer_time(token)
-            rows.append((number, times[0], times[1], fields[2]))
+        times = []
+        for token in fields[:2]:
+            if _is_short_digits(token):
+                times.append(float(int(token)))
+            else:
+                times.append(parse_time(token, f"line {number}", path))
+                all_integer = all_integer and is_integer_time(token)
+        rows.append((number, times[0], times[1], fields[2]))
         if len(rows) > MAX_SEGMENTS:
             check_count(len(rows), path, "lines")
 
