@@ -50,15 +50,3 @@ def test_percentile_of_a_known_ramp():
     assert percentile(ramp, 95) == 9.5
     assert percentile(ramp, 5) == 0.5
     assert median(ramp) == 5.0
-
-
-@settings(max_examples=300, deadline=None)
-@given(st.integers(1, 12), st.integers(1, 40), st.integers(1, 45), st.integers(0, 2**32 - 1))
-def test_stable_smallest_is_the_head_of_a_stable_argsort(rows, columns, k, seed):
-    from laughsynth.face.selection import _stable_smallest
-
-    rng = np.random.default_rng(seed)
-    # few distinct values: many ties, which a stable sort must keep in row order
-    values = rng.integers(0, 6, size=(rows, columns)) * 0.04
-    expected = np.argsort(values, axis=1, kind="stable")[:, :k]
-    assert np.array_equal(_stable_smallest(values, k), expected)

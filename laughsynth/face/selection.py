@@ -174,27 +174,24 @@ class _DistinctDurations:
     frames, so a pool of hundreds or thousands holds a few dozen durations at most."""
 
     def __init__(self, durations_s: np.ndarray):
-        self.durations_s = durations_s
         self.values = sorted_unique(durations_s)
         index = np.searchsorted(self.values, durations_s)  # each duration is one of the values
-        # a small integer per segment when few enough: numpy sorts those by radix, stably
-        self.index = index.astype(np.uint8) if self.values.size <= 256 else None
+        # the smallest integers that hold the ranks: numpy sorts 8- and 16-bit ones by radix
+        self.rank_dtype = np.uint8 if self.values.size <= 2**8 else \
+            np.uint16 if self.values.size <= 2**16 else np.int64
+        self.index = index.astype(self.rank_dtype)
 
     def stable_cheapest(self, shuffled: np.ndarray, targets_s: np.ndarray, k: int):
         """For each row (a target duration and a shuffled order of the pool), the positions in
         that order of its ``min(k, size)`` cheapest segments by ``|d - target|``, the first of
         equal costs first (``np.argsort(costs, axis=1, kind="stable")[:, :k]``), and the costs
         (s) of those segments."""
-        if self.index is None:
-            costs = np.abs(self.durations_s[shuffled] - targets_s[:, None])
-            order = _stable_smallest(costs, k)
-            return order, np.take_along_axis(costs, order, axis=1)
         # each distinct duration's cost, then its rank among the row's distinct costs (equal
         # costs share a rank): sorting the segments' ranks stably sorts their costs stably
         value_costs = np.abs(self.values[None, :] - targets_s[:, None])
         by_cost = np.argsort(value_costs, axis=1, kind="stable")
         sorted_costs = np.take_along_axis(value_costs, by_cost, axis=1)
-        ranks = np.zeros(by_cost.shape, dtype=np.uint8)
+        ranks = np.zeros(by_cost.shape, dtype=self.rank_dtype)
         np.cumsum(sorted_costs[:, 1:] != sorted_costs[:, :-1], axis=1, out=ranks[:, 1:])
         value_rank = np.empty_like(ranks)
         np.put_along_axis(value_rank, by_cost, ranks, axis=1)
@@ -203,25 +200,6 @@ class _DistinctDurations:
                            kind="stable")[:, :k]
         return order, np.take_along_axis(value_costs, np.take_along_axis(values, order, axis=1),
                                          axis=1)
-
-
-def _stable_smallest(values: np.ndarray, k: int) -> np.ndarray:
-    """``np.argsort(values, axis=1, kind="stable")[:, :k]`` for a 2-D float array without NaN,
-    without sorting whole rows (a trained model's pools hold thousands of segments): each row's
-    k-th smallest value is found by partition, the values below it and the first of those equal
-    to it (in row order) are kept, and only those k are sorted (stable, so equal values keep
-    their row order)."""
-    n_rows, n_columns = values.shape
-    if k >= n_columns:
-        return np.argsort(values, axis=1, kind="stable")
-    threshold = np.partition(values, k - 1, axis=1)[:, k - 1:k]
-    below = values < threshold
-    equal = values == threshold
-    room = k - below.sum(axis=1, keepdims=True)  # how many of the equal values fit, >= 1
-    keep = below | (equal & (np.cumsum(equal, axis=1) <= room))
-    columns = np.nonzero(keep)[1].reshape(n_rows, k)  # row by row, in row order
-    kept_values = np.take_along_axis(values, columns, axis=1)
-    return np.take_along_axis(columns, np.argsort(kept_values, axis=1, kind="stable"), axis=1)
 
 
 def _greedy_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:

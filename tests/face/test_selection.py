@@ -160,7 +160,7 @@ def test_tie_breaking_does_not_depend_on_how_many_phonemes_are_sorted_at_once(mo
     # pools of 30 segments with 4 durations: many ties, and rows long enough that an unstable
     # sort would reorder them (numpy sorts rows under 16 by insertion, which is stable)
     (1, 90, True), (4, 90, True), (11, 90, True), (None, 90, True),
-    # over 256 distinct durations in a pool: the general sort, not the one by small ranks
+    # over 256 distinct durations in a pool: ranks of 16 bits, not 8
     (40, 900, False), (None, 900, False)])
 def test_candidate_lists_are_each_pools_seeded_permutation_stably_sorted(
         max_candidates, n_segments, frame_grid):
