@@ -5,8 +5,17 @@
 The **floor** is what no render can avoid: reading the audio (soundfile, as float64 mono),
 resampling it to 16 kHz (soxr, the render's quality; nothing to do for a 16 kHz file) and Praat's
 pitch and intensity at 16 kHz with the render's settings (10 ms step, 75-1000 Hz). For each case
-the script times, interleaved in one run (floor, render, render + save, floor, ...), the fastest
-of ``--repeat`` runs of each (slower runs measure other load on the machine, not the code):
+the script runs ``--repeat`` rounds, each timing the floor, a render, a render + save and a save
+once, in that order, and prints two ratios for each mode:
+
+* the fastest run over the fastest floor (slower runs measure other load on the machine, not the
+  code);
+* the median of the rounds' own ratios (each run against the floor of its own round): a fastest
+  floor can be a quiet moment of the host that no render shares (Praat's pitch runs on two
+  threads, the rest of a render on one, so the two feel the host's load differently), and a
+  median of paired runs does not hang on one such moment.
+
+The modes:
 
 * ``render / floor`` (``laughsynth.render``) and ``render+save / floor`` (``Animation.save``:
   ``.fap``, ``.bap``, ``.wav``), and the save alone of one rendered animation (its share of the
@@ -26,9 +35,10 @@ Cases (all made from the example laugh, ``corpora/example``, tiled):
 * ``44k``: the example resampled to 44.1 kHz, tiled to ``--minutes-44k`` minutes (memory).
 
 Last, the wall time of a ``laughsynth render`` process on the example laugh against a bare
-``python -c "import numpy, soundfile, parselmouth"`` process, interleaved, fastest of
-``--repeat-cli``; laughsynth's bytecode is compiled first, as ``pip install`` compiles it (an
-editable checkout run under ``PYTHONDONTWRITEBYTECODE`` would otherwise parse every module anew).
+``python -c "import numpy, soundfile, parselmouth"`` process, ``--repeat-cli`` interleaved
+rounds, the same two ratios; laughsynth's bytecode is compiled first, as ``pip install``
+compiles it (an editable checkout run under ``PYTHONDONTWRITEBYTECODE`` would otherwise parse
+every module anew).
 """
 
 from __future__ import annotations
@@ -137,14 +147,23 @@ def peak_memory(mode: str, audio: Path, transcript: Path, out: Path) -> float:
 
 
 def interleaved(functions: dict, repeat: int) -> dict:
-    """The fastest of ``repeat`` runs of each function, the runs interleaved (seconds)."""
-    best = {name: float("inf") for name in functions}
+    """``repeat`` rounds, each running every function once in order: name -> the list of its
+    times (seconds), one per round."""
+    times: dict = {name: [] for name in functions}
     for _ in range(repeat):
         for name, fn in functions.items():
             start = time.perf_counter()
             fn()
-            best[name] = min(best[name], time.perf_counter() - start)
-    return best
+            times[name].append(time.perf_counter() - start)
+    return times
+
+
+def ratios(times: dict, name: str, base: str) -> tuple[float, float]:
+    """``name`` against ``base``: (fastest over fastest, median of the rounds' own ratios)."""
+    paired = sorted(a / b for a, b in zip(times[name], times[base]))
+    middle = len(paired) // 2
+    median = paired[middle] if len(paired) % 2 else 0.5 * (paired[middle - 1] + paired[middle])
+    return min(times[name]) / min(times[base]), median
 
 
 def time_case(audio: Path, transcript: Path, out: Path, repeat: int) -> dict:
@@ -198,7 +217,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", default="60s,1h,1h800,44k",
                         help="comma-separated: 60s, 1h, 1h800, 44k, cli")
-    parser.add_argument("--repeat", type=int, default=3, help="timed runs of each (fastest)")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="timed rounds (each runs the floor and every mode once)")
     parser.add_argument("--repeat-cli", type=int, default=9)
     parser.add_argument("--minutes-44k", type=float, default=20.0)
     parser.add_argument("--memory-only", action="store_true", help="skip the timings")
@@ -226,20 +246,23 @@ def main(argv=None) -> int:
                   f"{large:.0f} MiB at {many[2] / 60:.1f} min: {slope:.1f} MiB per audio "
                   "minute (target <= 25)")
         if "cli" in cases:
-            best = cli_ratio(args.repeat_cli, tmp)
-            print(f"CLI render of the example: {best['cli'] * 1e3:.0f} ms, bare import "
-                  f"{best['bare'] * 1e3:.0f} ms: ratio {best['cli'] / best['bare']:.2f} "
-                  f"(target <= 1.5), fastest of {args.repeat_cli}")
+            times = cli_ratio(args.repeat_cli, tmp)
+            fastest, median = ratios(times, "cli", "bare")
+            print(f"CLI render of the example: {min(times['cli']) * 1e3:.0f} ms, bare import "
+                  f"{min(times['bare']) * 1e3:.0f} ms (fastest of {args.repeat_cli}): ratio "
+                  f"{fastest:.2f}, median of the rounds' ratios {median:.2f} (target <= 1.5)")
     return 0
 
 
 def _print_row(case, duration, times, memory) -> None:
     text = f"{case:>6} ({duration / 60:5.1f} min):"
     if times:
-        text += (f" floor {times['floor']:7.2f} s  render {times['render']:7.2f} s "
-                 f"({times['render'] / times['floor']:.2f}x)  render+save "
-                 f"{times['render+save']:7.2f} s ({times['render+save'] / times['floor']:.2f}x)"
-                 f"  save alone {times['save']:.2f} s ({times['save'] / times['floor']:.2f}x)")
+        fastest = {name: min(runs) for name, runs in times.items()}
+        text += f" floor {fastest['floor']:7.2f} s"
+        for name in ("render", "render+save", "save"):
+            ratio, median = ratios(times, name, "floor")
+            label = "save alone" if name == "save" else name
+            text += f"  {label} {fastest[name]:7.2f} s ({ratio:.2f}x; median {median:.2f}x)"
     text += (f"  peak RSS floor {memory['floor']:.0f} MiB, render {memory['render']:.0f} MiB, "
              f"render+save {memory['save']:.0f} MiB")
     print(text, flush=True)
