@@ -13,7 +13,18 @@ GRETA_FPS = 25.0
 
 
 class _Help(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
-    """Defaults shown after each option, descriptions and examples kept as written."""
+    """Defaults shown after each option, descriptions and examples kept as written.
+
+    A default is added only where the help does not already say it and where it says something:
+    not after None (the help tells what happens then) nor after an on/off flag's False.
+    """
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "default" in text or action.default is None or \
+                (action.default is False and action.nargs == 0):
+            return text
+        return super()._get_help_string(action)
 
 
 def _bounded(convert, low: float, high: float | None, what: str):

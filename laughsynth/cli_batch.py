@@ -56,10 +56,15 @@ def add_render_batch(sub) -> None:
                        help="INT in [0, 1] (default: estimated per laugh)")
     batch.add_argument("--velocity", type=_unit_float, default=None,
                        help="VEL in [0, 1] (default: from each laugh's burst rate)")
-    batch.add_argument("--body", choices=("bursts", "paper"), default="bursts")
-    batch.add_argument("--model", type=_path, default=None, help="model bundle directory")
-    batch.add_argument("--tier", default=None, help="TextGrid tier name or 0-based index")
-    batch.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error")
+    batch.add_argument("--body", choices=("bursts", "paper"), default="bursts",
+                       help="the body model, as for 'laughsynth render'")
+    batch.add_argument("--model", type=_path, default=None,
+                       help="model bundle directory (default: the shipped default model)")
+    batch.add_argument("--tier", default=None,
+                       help="TextGrid tier name or 0-based index (default: the first interval "
+                       "tier)")
+    batch.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error",
+                       help="what to do with transcript labels no table knows")
     batch.add_argument("--format", type=_formats, default=None, metavar="LIST",
                        help="files to write per laugh, as for 'laughsynth render' "
                        "(default: fap,bap,wav)")

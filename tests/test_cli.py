@@ -200,3 +200,20 @@ def test_output_path_with_a_trailing_slash_is_a_directory(tmp_path):
     assert main(["render", str(EXAMPLE / "laugh.wav"), "-t", str(EXAMPLE / "laugh.lab"),
                  "-o", str(out) + "/", "-q"]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["laugh.bap", "laugh.fap", "laugh.wav"]
+
+
+def test_every_commands_help_states_each_default_once_and_never_none(capsys):
+    import re
+
+    from laughsynth.cli import _build_parser
+
+    parser = _build_parser()
+    commands = next(action for action in parser._actions
+                    if isinstance(action, __import__("argparse")._SubParsersAction)).choices
+    assert {"render", "render-batch", "train"} <= set(commands)
+    for name, command in commands.items():
+        text = " ".join(command.format_help().split())  # one line: help wraps anywhere
+        assert "(default: None)" not in text, name
+        assert "(default: False)" not in text, name
+        for option_help in re.split(r"\s(?=--?[a-z])", text):
+            assert option_help.count("default:") <= 1, (name, option_help)
