@@ -17,10 +17,9 @@ import soundfile
 
 import laughsynth
 from laughsynth.body.pd import torso_from_head
+from laughsynth.bundle import load_model
 from laughsynth.face.selection import select_units, selection_cost
 from laughsynth.io.transcripts import read_transcript
-from laughsynth.model import load_model
-from laughsynth.training import DEFAULT_UNIT_SELECTION
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "corpora" / "example"
 
@@ -41,11 +40,12 @@ def best_lag(leader: np.ndarray, follower: np.ndarray, max_lag: int = 25) -> int
 
 
 def main() -> None:
-    database = load_model().upper_face()
+    bundle = load_model(None)  # the shipped default model
+    database = bundle.upper_face
     script = read_transcript(EXAMPLE / "laugh.lab")
     classes = list(script.phonemes)
     durations = [s.duration for s in script.segments]
-    weight = DEFAULT_UNIT_SELECTION["duration_weight"]
+    weight = bundle.unit_selection.duration_weight
     print(f"unit selection on the example ({len(classes)} phonemes, duration weight {weight:g}):")
     for k in (50, 100, None):
         costs = [selection_cost(database, select_units(database, classes, durations,
