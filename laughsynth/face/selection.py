@@ -9,6 +9,13 @@ Costs of choosing candidate segment ``c`` for target phoneme ``t`` after segment
   dimensionless, so head angles (1e-5 rad, thousands) do not drown brows and eyelids (FAPU counts,
   tens to hundreds). A parameter that never moves gets scale 1 (it adds nothing anyway).
 
+The scaled frames are computed on a fine grid (:class:`_ExactFrames`: the nearest multiple of a
+power of two, about 1e-6 of a standard deviation for captured motion) on which every join's
+squared distance is an exact sum of integers in float64: however a matrix product orders or
+splits its sums (its blocking, its threads, the position of the pair in the product), it gets
+the same bits. So a search chooses the same segments in a fresh process, in a batch worker with
+one BLAS thread and on a machine with sixteen cores.
+
 The total cost of a sequence is ``duration_weight * sum(duration costs) + continuity_weight *
 sum(continuity costs)``; the first unit has no continuity cost (nothing precedes it). The default
 weights are :data:`DEFAULT_DURATION_WEIGHT` = 10 and :data:`DEFAULT_CONTINUITY_WEIGHT` = 1, the
@@ -64,13 +71,71 @@ def duration_cost(db: SegmentDatabase, candidates, target_duration_s: float) -> 
 def continuity_cost(db: SegmentDatabase, previous, candidates) -> np.ndarray:
     """Scaled Euclidean distance from the end of each ``previous`` segment to the start of each
     candidate, shape (len(previous), len(candidates)); dimensionless (see
-    :attr:`SegmentDatabase.scales`)."""
-    ends = db.end_frames[np.atleast_1d(np.asarray(previous, dtype=np.int64))]
-    starts = db.start_frames[np.atleast_1d(np.asarray(candidates, dtype=np.int64))]
-    # |a - b|^2 = |a|^2 + |b|^2 - 2 a.b: one matrix product instead of a (P, K, d) temporary
-    squared = (np.einsum("ij,ij->i", ends, ends)[:, None]
-               + np.einsum("ij,ij->i", starts, starts)[None, :] - 2.0 * ends @ starts.T)
-    return np.sqrt(np.maximum(squared, 0.0))
+    :attr:`SegmentDatabase.scales`), on the exact grid of the module docstring (within about
+    1e-6 of the distance of the unrounded frames)."""
+    frames = _ExactFrames.of(db)
+    previous = np.atleast_1d(np.asarray(previous, dtype=np.int64))
+    candidates = np.atleast_1d(np.asarray(candidates, dtype=np.int64))
+    return frames.distances(previous, candidates)
+
+
+class _ExactFrames:
+    """The database's scaled end and start frames as integers times a power of two.
+
+    Each scaled value is rounded to the nearest multiple of ``2**-shift``, the finest step at
+    which every integer stays within ``sqrt(2**53 / (4 d))`` in magnitude (d parameters): then
+    ``|e|^2``, ``|s|^2``, ``e . s`` and ``|e|^2 + |s|^2 - 2 e . s`` are integers below ``2**53``,
+    which float64 holds exactly, so every partial sum of any matrix product is exact and the
+    squared distance of a pair does not depend on how the product was computed. The distance is
+    its square root (correctly rounded, as IEEE 754 requires) times ``2**-shift`` (exact).
+    """
+
+    def __init__(self, db: SegmentDatabase):
+        ends, starts = db.end_frames, db.start_frames
+        largest = max(float(np.max(np.abs(ends), initial=0.0)),
+                      float(np.max(np.abs(starts), initial=0.0)))
+        # less one: rounding may carry a value half a step past the largest
+        bound = np.sqrt(2.0**53 / (4 * max(db.n_params, 1))) - 1.0
+        # the finest power-of-two step that keeps every value's integer within the bound
+        self.shift = int(np.floor(np.log2(bound / largest))) if largest > 0 else 0
+        # times a power of two: exact (a multiplication, faster than np.ldexp)
+        self.step = 2.0 ** -self.shift
+        self.ends = np.rint(ends * 2.0**self.shift)
+        self.starts = np.rint(starts * 2.0**self.shift)
+        self.end_sq = np.einsum("ij,ij->i", self.ends, self.ends)
+        self.start_sq = np.einsum("ij,ij->i", self.starts, self.starts)
+        for array in (self.ends, self.starts, self.end_sq, self.start_sq):
+            array.flags.writeable = False
+
+    @classmethod
+    def of(cls, db: SegmentDatabase) -> _ExactFrames:
+        """The database's exact frames, made once and kept in its selection cache."""
+        cache = getattr(db, "selection_cache", None)
+        frames = None if cache is None else cache.get("exact frames")
+        if frames is None:
+            frames = cls(db)
+            if cache is not None:
+                cache["exact frames"] = frames
+        return frames
+
+    def distances(self, previous, following, *, following_first: bool = False,
+                  dtype=np.float64) -> np.ndarray:
+        """Distances from the ends of segments ``previous`` (..., P) to the starts of segments
+        ``following`` (..., F), shape (..., P, F), or (..., F, P) with ``following_first``
+        (made in that orientation: the same exact sums, no transposed copy), as ``dtype``."""
+        if following_first:
+            rows, rows_sq, columns, columns_sq = self.starts, self.start_sq, self.ends, self.end_sq
+            row_index, column_index = following, previous
+        else:
+            rows, rows_sq, columns, columns_sq = self.ends, self.end_sq, self.starts, self.start_sq
+            row_index, column_index = previous, following
+        squared = rows_sq[row_index][..., :, None] + columns_sq[column_index][..., None, :]
+        products = np.matmul(rows[row_index], np.swapaxes(columns[column_index], -1, -2))
+        products *= 2.0  # in place: a fresh array of a block's size costs its page faults
+        squared -= products  # exact: |e - s|^2 as an integer, never below 0
+        np.sqrt(squared, out=squared)
+        squared *= self.step  # a power of two: exact
+        return squared.astype(dtype, copy=False)
 
 
 def selection_cost(
@@ -214,17 +279,6 @@ def _greedy_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> 
     return chosen
 
 
-def _distances(ends32, starts32, end_sq, start_sq, previous, following) -> np.ndarray:
-    """Scaled distances from the ends of segments ``previous`` (P,) to the starts of segments
-    ``following`` (F,), float32, shape (P, F): ``|e|^2 + |s|^2 - 2 e.s``, one matrix product
-    instead of a (P, F, d) temporary."""
-    squared = end_sq[previous][..., :, None] + start_sq[following][..., None, :]
-    products = np.matmul(ends32[previous], np.swapaxes(starts32[following], -1, -2))
-    products *= 2.0  # in place: a fresh array of a block's size costs its page faults
-    squared -= products
-    return np.sqrt(np.maximum(squared, 0.0, out=squared), out=squared)
-
-
 class _StepCosts:
     """``w_cont`` times the scaled distances of the DP's joins, a block of targets at a time,
     shape (B, K_following, K_previous): transposed, so that the DP's minimum over the previous
@@ -238,11 +292,10 @@ class _StepCosts:
     :attr:`~laughsynth.face.segments.SegmentDatabase.selection_cache` for the next search (a
     process that renders many laughs with one model makes it once).
 
-    The ways do the same float32 operations on the same operands, but BLAS sums one large
-    product and a batch of small ones in different orders: their distances differ in the last
-    bits (by up to 1e-4 here, for distances of 1 to 10). Which way a search takes depends on
-    its input and on whether a table was kept, so a near tie could go either way; with the
-    shipped model none did in 1,070 (laugh, seed) searches run both ways.
+    Both ways compute the distances on the exact grid of :class:`_ExactFrames`, then round them
+    to float32: a table, a table of other segments and a block give a pair the same bits, so
+    which way a search takes (it depends on the input and on whether a table was kept) does not
+    change its choices.
     """
 
     #: Largest table of distances (segments in use) kept: 4096^2 float32 = 64 MiB.
@@ -251,17 +304,7 @@ class _StepCosts:
     def __init__(self, db, candidates, w_cont: float):
         self.w_cont = w_cont
         cache = getattr(db, "selection_cache", None)
-        frames = None if cache is None else cache.get("float32 frames")
-        if frames is None:
-            ends32 = db.end_frames.astype(np.float32)
-            starts32 = db.start_frames.astype(np.float32)
-            frames = (ends32, starts32, np.einsum("ij,ij->i", ends32, ends32),
-                      np.einsum("ij,ij->i", starts32, starts32))
-            for array in frames:
-                array.flags.writeable = False
-            if cache is not None:
-                cache["float32 frames"] = frames
-        self.ends32, self.starts32, self.end_sq, self.start_sq = frames
+        self.frames = _ExactFrames.of(db)
         self.candidates = candidates
         # the segments in use, without sorting the T x K candidates (np.unique would cost more
         # than the table)
@@ -292,11 +335,9 @@ class _StepCosts:
         # class) then sit close together in the table, so a block's gather reads a few cache
         # lines per row instead of one per element (the values are the same in any numbering).
         segments = segments[np.lexsort((db.durations_s[segments], db.class_keys[segments]))]
-        # table[f, p] = distance of the join from segment segments[p] to segments[f]: made in
-        # that orientation by _distances with the roles of starts and ends swapped (the same sums
-        # and products, no transposed copy)
-        table = _distances(self.starts32, self.ends32, self.start_sq, self.end_sq, segments,
-                           segments)
+        # table[f, p] = distance of the join from segment segments[p] to segments[f]
+        table = self.frames.distances(segments, segments, following_first=True,
+                                      dtype=np.float32)
         # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
         position_of = np.zeros(db.n_segments, dtype=np.int32)
         position_of[segments] = np.arange(segments.size, dtype=np.int32)
@@ -312,11 +353,12 @@ class _StepCosts:
             # mode="wrap": the positions are in the table by construction, and numpy's
             # wrapping loop is faster than its bounds-checking one (the search 1.04x)
             return np.take(self.table, index, mode="wrap")
-        distance = _distances(self.ends32, self.starts32, self.end_sq, self.start_sq,
-                              self.candidates[first - 1:stop - 1], self.candidates[first:stop])
+        distance = self.frames.distances(self.candidates[first - 1:stop - 1],
+                                         self.candidates[first:stop], following_first=True,
+                                         dtype=np.float32)
         if self.w_cont != 1.0:
             distance *= self.w_cont
-        return np.ascontiguousarray(distance.transpose(0, 2, 1))
+        return distance
 
 
 def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) -> np.ndarray:
@@ -331,8 +373,8 @@ def _viterbi_path(db, candidates, costs, counts, w_dur: float, w_cont: float) ->
     node[padding] = np.inf
     del padding
     # best[j] = cheapest total cost of any path ending in candidate j of phoneme t.
-    # Distances in float32 (pose distances of order 1-10, summed in float64): the K x K
-    # distance matrices are most of the work, and float32 makes them 1.6x cheaper.
+    # Join costs in float32 (distances of order 1-10, summed in float64): gathering the K x K
+    # matrices is most of the work, and float32 halves the bytes read.
     best = node[0]
     back = np.zeros((n_targets, width), dtype=np.int64)
     step_costs = _StepCosts(db, candidates, w_cont) if w_cont > 0 and n_targets > 1 else None

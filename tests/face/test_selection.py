@@ -185,16 +185,67 @@ def test_candidate_lists_are_each_pools_seeded_permutation_stably_sorted(
         assert np.all(np.isinf(costs[t, counts[t]:]))
 
 
-def test_batched_distances_equal_the_continuity_cost():
+def test_join_distances_are_the_euclidean_distances_of_the_scaled_frames():
     rng = np.random.default_rng(4)
     db, *_ = random_problem(rng, n_segments=40, d=5)
-    previous, following = rng.integers(0, 40, (3, 7)), rng.integers(0, 40, (3, 6))
-    ends32, starts32 = db.end_frames.astype(np.float32), db.start_frames.astype(np.float32)
-    batched = selection._distances(ends32, starts32, np.einsum("ij,ij->i", ends32, ends32),
-                                   np.einsum("ij,ij->i", starts32, starts32), previous, following)
-    for b in range(3):
-        np.testing.assert_allclose(batched[b], continuity_cost(db, previous[b], following[b]),
-                                   rtol=1e-4, atol=1e-4)
+    previous, following = rng.integers(0, 40, 7), rng.integers(0, 40, 6)
+    direct = np.sqrt(((db.end_frames[previous][:, None, :]
+                       - db.start_frames[following][None, :, :]) ** 2).sum(axis=2))
+    # each scaled value moves by at most half a step of the grid, so a distance by at most
+    # sqrt(d) steps; the grid is fine (here about 2e-7)
+    step = 2.0 ** -selection._ExactFrames(db).shift
+    assert step < 1e-6
+    np.testing.assert_allclose(continuity_cost(db, previous, following), direct, rtol=0,
+                               atol=np.sqrt(db.n_params) * step)
+
+
+def _shipped_upper_face():
+    import dataclasses
+
+    from laughsynth.bundle import load_model
+
+    # a copy with its own (empty) selection cache: the tests below make their own tables
+    return dataclasses.replace(load_model(None).upper_face)
+
+
+def test_a_joins_distance_has_the_same_bits_however_its_product_is_made():
+    # A BLAS product's rounding depends on its blocking, its threads and where a pair sits in
+    # it; the join distances must not, or a batch worker (one BLAS thread) and a fresh render
+    # could choose differently on a near tie.
+    from threadpoolctl import threadpool_limits
+
+    db = _shipped_upper_face()
+    frames = selection._ExactFrames(db)
+    everything = np.arange(db.n_segments)
+    table = frames.distances(everything, everything, dtype=np.float32)
+    rng = np.random.default_rng(5)
+    shuffled = rng.permutation(db.n_segments)[:900]
+    with threadpool_limits(1):
+        one_thread = frames.distances(everything, everything, dtype=np.float32)
+        other_places = frames.distances(shuffled, shuffled, dtype=np.float32)
+    np.testing.assert_array_equal(one_thread, table)
+    np.testing.assert_array_equal(other_places, table[np.ix_(shuffled, shuffled)])
+    previous, following = rng.integers(0, db.n_segments, (2, 40, 100))
+    blocks = frames.distances(previous, following, following_first=True, dtype=np.float32)
+    np.testing.assert_array_equal(blocks, table[previous[:, None, :], following[:, :, None]])
+    np.testing.assert_array_equal(continuity_cost(db, previous[0], following[0]).astype(
+        np.float32), table[np.ix_(previous[0], following[0])])
+
+
+def test_a_search_chooses_the_same_with_or_without_a_kept_table():
+    # the guffaw-sized search makes a table of its own segments in a fresh process, and uses
+    # the table of every segment once a longer laugh has left one in the cache
+    rng = np.random.default_rng(6)
+    db = _shipped_upper_face()
+    keys = np.array(sorted(set(db.class_keys.tolist())))
+    classes = rng.choice(keys, 70)
+    durations = rng.choice(db.durations_s, 70)
+    fresh = [select_units(db, classes, durations, seed=seed) for seed in range(4)]
+    select_units(db, rng.choice(keys, 600), rng.choice(db.durations_s, 600))  # keeps a table
+    assert "join table" in db.selection_cache
+    for seed in range(4):
+        np.testing.assert_array_equal(select_units(db, classes, durations, seed=seed),
+                                      fresh[seed])
 
 
 def test_continuity_weight_zero_picks_closest_duration():
