@@ -183,6 +183,9 @@ _DP_BLOCK = 128
 #: (640 kB) stay in this machine's L2 cache (1 MB a core) until the DP's steps read them; blocks
 #: of 32 made the whole search 1.03-1.06x slower, blocks of 128, which leave the cache, 1.8x.
 _DP_GATHER_BLOCK = 16
+#: Rows of the join table made at a time (their float64 distances: 256 x 4096 x 8 bytes = 8 MiB
+#: at most, where the whole table in float64 would double the peak memory of a short render).
+_TABLE_ROWS = 256
 #: Phonemes whose candidate pools are shuffled and sorted at a time (bounds the memory: 1024 x
 #: 438 candidates x 8 bytes = 3.6 MB per array with the shipped model).
 _SORT_CHUNK = 1024
@@ -335,9 +338,13 @@ class _StepCosts:
         # class) then sit close together in the table, so a block's gather reads a few cache
         # lines per row instead of one per element (the values are the same in any numbering).
         segments = segments[np.lexsort((db.durations_s[segments], db.class_keys[segments]))]
-        # table[f, p] = distance of the join from segment segments[p] to segments[f]
-        table = self.frames.distances(segments, segments, following_first=True,
-                                      dtype=np.float32)
+        # table[f, p] = distance of the join from segment segments[p] to segments[f], made
+        # _TABLE_ROWS rows at a time: the exact sums are float64, twice the table's bytes
+        table = np.empty((segments.size, segments.size), dtype=np.float32)
+        for first in range(0, segments.size, _TABLE_ROWS):
+            rows = slice(first, first + _TABLE_ROWS)
+            table[rows] = self.frames.distances(segments, segments[rows],
+                                                following_first=True)
         # int32: the positions are below MAX_TABLE (half the memory of a long input's lists)
         position_of = np.zeros(db.n_segments, dtype=np.int32)
         position_of[segments] = np.arange(segments.size, dtype=np.int32)
