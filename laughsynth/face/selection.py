@@ -315,9 +315,11 @@ class _StepCosts:
         in_use[candidates] = True
         used = np.flatnonzero(in_use)
         self.table = None
-        if used.size > self.MAX_TABLE or used.size ** 2 > candidates.size * candidates.shape[1]:
-            return  # the blocks' own products cost less than a table
         kept = None if cache is None else cache.get("join table")
+        if kept is None and (used.size > self.MAX_TABLE
+                             or used.size ** 2 > candidates.size * candidates.shape[1]):
+            return  # the blocks' own products cost less than a table
+        # (a kept table serves any search: every way gives a pair the same bits)
         if kept is None and cache is not None and db.n_segments <= self.MAX_TABLE \
                 and db.n_segments ** 2 <= 2 * used.size ** 2:
             # most segments are in use: the table of all of them, kept with the database, serves

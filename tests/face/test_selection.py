@@ -232,20 +232,28 @@ def test_a_joins_distance_has_the_same_bits_however_its_product_is_made():
         np.float32), table[np.ix_(previous[0], following[0])])
 
 
-def test_a_search_chooses_the_same_with_or_without_a_kept_table():
-    # the guffaw-sized search makes a table of its own segments in a fresh process, and uses
-    # the table of every segment once a longer laugh has left one in the cache
+@pytest.mark.parametrize("n_targets", [20, 70])
+def test_a_search_chooses_the_same_with_or_without_a_kept_table(n_targets, monkeypatch):
+    # In a fresh process a short search computes its joins in blocks (20 phonemes) or in a
+    # table of its own segments (70, a guffaw's size); once a longer laugh has left the table
+    # of every segment in the cache, both gather from that one.
     rng = np.random.default_rng(6)
     db = _shipped_upper_face()
     keys = np.array(sorted(set(db.class_keys.tolist())))
-    classes = rng.choice(keys, 70)
-    durations = rng.choice(db.durations_s, 70)
+    classes = rng.choice(keys, n_targets)
+    durations = rng.choice(db.durations_s, n_targets)
     fresh = [select_units(db, classes, durations, seed=seed) for seed in range(4)]
+    assert "join table" not in db.selection_cache
     select_units(db, rng.choice(keys, 600), rng.choice(db.durations_s, 600))  # keeps a table
     assert "join table" in db.selection_cache
+    computed = []
+    original = selection._ExactFrames.distances
+    monkeypatch.setattr(selection._ExactFrames, "distances",
+                        lambda self, *a, **k: computed.append(1) or original(self, *a, **k))
     for seed in range(4):
         np.testing.assert_array_equal(select_units(db, classes, durations, seed=seed),
                                       fresh[seed])
+    assert not computed  # the kept table served every search: no distance computed again
 
 
 def test_continuity_weight_zero_picks_closest_duration():
