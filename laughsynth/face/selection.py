@@ -293,7 +293,8 @@ class _StepCosts:
     36 million in the blocks); otherwise each block is one batched matrix product. When most of
     the database is in use, the table holds all of its segments and is kept in the database's
     :attr:`~laughsynth.face.segments.SegmentDatabase.selection_cache` for the next search (a
-    process that renders many laughs with one model makes it once).
+    process that renders many laughs with one model makes it once), and a kept table serves
+    every later search, however short.
 
     Both ways compute the distances on the exact grid of :class:`_ExactFrames`, then round them
     to float32: a table, a table of other segments and a block give a pair the same bits, so
