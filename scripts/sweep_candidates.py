@@ -17,7 +17,9 @@ tiled to 62.5 s) with the shipped model at each K, for ``--seeds`` seeds, and pr
 * ``head d2`` and ``upper d2``: the 99th percentile of the frame-to-frame second difference of
   the rendered head (FAPs 48-50, 1e-5 rad) and of the brows, eyelids and cheeks (FAPU), after
   the joins' smoothing: what of the joins' cost is left in the motion;
-* ``select ms``: the fastest of 7 unit selections on the 62.5 s laugh (525 phonemes).
+* ``select ms``: the fastest of 7 unit selections on the 62.5 s laugh (525 phonemes), in a
+  fresh database (a process's first search: it computes its joins) and in the shipped one
+  once a search has kept its join table (a process that renders many laughs).
 """
 
 from __future__ import annotations
@@ -71,9 +73,13 @@ def main(argv=None) -> int:
         long_transcript = read_transcript(lab)
         long_classes = class_indices(long_transcript.phonemes)
         long_durations = np.array([s.duration for s in long_transcript.segments])
+        # the long laugh's search keeps the table of every segment's joins in the shipped
+        # database's cache: the "warm" timings below gather from it
+        select_units(database, long_classes, long_durations, seed=0)
         print(f"{len(files)} laughs x {args.seeds} seeds, shipped model "
               f"({database.n_segments} segments)")
-        print("    K |  dur (s) |  join | distinct % | reuse % | head d2 | upper d2 | select ms")
+        print("    K |  dur (s) |  join | distinct % | reuse % | head d2 | upper d2 | "
+              "select ms: fresh, warm")
         for k in ks:
             options = dataclasses.replace(base.unit_selection, max_candidates=k)
             bundle = dataclasses.replace(base, unit_selection=options)
@@ -104,14 +110,18 @@ def main(argv=None) -> int:
                                  100 * counts.max() / chosen.size,
                                  np.percentile(np.abs(np.diff(head, 2, axis=0)), 99),
                                  np.percentile(np.abs(np.diff(upper, 2, axis=0)), 99)))
-            fastest = float("inf")
+            fastest = {"fresh": float("inf"), "warm": float("inf")}
             for _ in range(7):
-                start = time.perf_counter()
-                select_units(database, long_classes, long_durations, max_candidates=k, seed=0)
-                fastest = min(fastest, time.perf_counter() - start)
+                # fresh: a copy of the database with an empty cache (a process's first search);
+                # warm: the shipped database, whose cache holds the join table by now
+                for name, db in (("fresh", dataclasses.replace(database)), ("warm", database)):
+                    start = time.perf_counter()
+                    select_units(db, long_classes, long_durations, max_candidates=k, seed=0)
+                    fastest[name] = min(fastest[name], time.perf_counter() - start)
             means = np.mean(rows, axis=0)
             print(f"{k:5d} | {means[0]:8.4f} | {means[1]:5.3f} | {means[2]:10.1f} | "
-                  f"{means[3]:7.1f} | {means[4]:7.0f} | {means[5]:8.1f} | {fastest * 1e3:9.1f}")
+                  f"{means[3]:7.1f} | {means[4]:7.0f} | {means[5]:8.1f} | "
+                  f"{fastest['fresh'] * 1e3:5.1f} {fastest['warm'] * 1e3:5.1f}")
     return 0
 
 
