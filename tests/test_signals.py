@@ -49,15 +49,27 @@ def trials(*args) -> dict:
 
 @pytest.mark.slow
 def test_sigint_and_sigterm_at_random_moments_leave_old_or_new_outputs_only():
-    summary = trials("--trials", "10", "--signals", "INT", "TERM", "--seed", "1")
-    for name, counts in summary.items():
-        assert counts["broken"] == 0, (name, counts)
-        assert counts["stray_files"] == 0, (name, counts)
-        assert counts["old_complete"] + counts["new_complete"] == counts["trials"]
-        assert counts["signal_sent"] >= counts["trials"] // 2, (name, counts)
+    # A signal is sent only if the render is still running when its moment comes: on a loaded
+    # machine (the suite's other workers) a render may end first, so more trials run, from
+    # other seeds, until at least half of each signal's trials were sent (up to 4 rounds of 10).
+    totals: dict = {}
+    for seed in (1, 2, 3, 4):
+        summary = trials("--trials", "10", "--signals", "INT", "TERM", "--seed", str(seed))
+        for name, counts in summary.items():
+            assert counts["broken"] == 0, (name, counts)
+            assert counts["stray_files"] == 0, (name, counts)
+            assert counts["old_complete"] + counts["new_complete"] == counts["trials"]
+            total = totals.setdefault(name, dict.fromkeys(
+                ("trials", "signal_sent", "old_complete", "new_after_signal"), 0))
+            for key in total:
+                total[key] += counts[key]
+        if all(t["signal_sent"] >= t["trials"] // 2 for t in totals.values()):
+            break
+    for name, total in totals.items():
+        assert total["signal_sent"] >= total["trials"] // 2, (name, total)
     # not vacuous: some signals interrupted the render, some came during or after the save
-    assert sum(c["old_complete"] for c in summary.values()) > 0
-    assert sum(c["new_after_signal"] for c in summary.values()) > 0
+    assert sum(t["old_complete"] for t in totals.values()) > 0
+    assert sum(t["new_after_signal"] for t in totals.values()) > 0
 
 
 @pytest.mark.slow
