@@ -21,6 +21,7 @@ from .cli_args import (  # noqa: F401 (output_base and the types are the command
     _seed,
     _sheet_step,
     _unit_float,
+    add_transcript_options,
     output_base,
 )
 from .errors import InputError
@@ -135,11 +136,7 @@ def _add_render(sub) -> None:
                         "rocks; paper: the paper's rhythmic model (F1 = the mean burst rate)")
     render.add_argument("--model", type=_path, default=None,
                         help="model bundle directory (default: the shipped default model)")
-    render.add_argument("--tier", default=None,
-                        help="TextGrid tier name or 0-based index (default: the first interval "
-                        "tier)")
-    render.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error",
-                        help="what to do with transcript labels no table knows")
+    add_transcript_options(render)
     render.add_argument("--format", type=_render_formats, default=None, metavar="LIST",
                         help="comma-separated files to write: fap, bap, wav (Greta), bvh "
                         "(BASE.bvh, Blender and game engines), arkit (BASE.arkit.csv, Live Link "
@@ -294,11 +291,7 @@ def _add_train(sub) -> None:
                        help="bundle whose rhythmic statistics and body dimensions are kept "
                        "(default: the output bundle's own when it is one, else the shipped "
                        "defaults)")
-    train.add_argument("--tier", default=None,
-                       help="TextGrid tier name or 0-based index (default: the first interval "
-                       "tier)")
-    train.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error",
-                       help="what to do with transcript labels no table knows")
+    add_transcript_options(train)
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
     train.add_argument("--workers", type=_bounded(int, 1, 1024, "a whole number"), default=None,
                        help="processes analysing the laughs (default: the core count)")
@@ -366,11 +359,7 @@ def _add_plot(sub) -> None:
     plot.add_argument("--transcript", "-t", type=_path, default=None,
                       help="pseudo-phoneme transcript (default: BASE.TextGrid, BASE.json or "
                       "BASE.lab when one is there)")
-    plot.add_argument("--tier", default=None,
-                      help="TextGrid tier name or 0-based index (default: the first interval "
-                      "tier)")
-    plot.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error",
-                      help="what to do with transcript labels no table knows")
+    add_transcript_options(plot)
     plot.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
     plot.set_defaults(func=_cmd_plot)
 
@@ -418,7 +407,7 @@ def _cmd_plot(args) -> int:
     path = args.transcript if args.transcript is not None else find_transcript(base)
     transcript = None
     if path is not None:
-        transcript = read_transcript(path, tier=_tier(args.tier), unknown=args.unknown_labels)
+        transcript = read_transcript(path, tier=args.tier, unknown=args.unknown_labels)
         if motion.audio is not None:
             transcript = transcript.fit_to_duration(len(motion.audio) / motion.sample_rate)
     info = plot_tracks(motion, output, transcript, path)
@@ -451,17 +440,13 @@ def _cmd_analyze(args) -> int:
     return 0
 
 
-def _tier(text):
-    return int(text) if text is not None and text.lstrip("-").isdigit() else text
-
-
 def _cmd_train(args) -> int:
     from .train_workers import default_cache_dir
     from .training import train
 
     report = train(
         args.corpus, args.output, seed=args.seed, held_out_fraction=args.held_out,
-        fps=args.fps, base_model=args.base_model, tier=_tier(args.tier),
+        fps=args.fps, base_model=args.base_model, tier=args.tier,
         unknown_labels=args.unknown_labels, progress=not (args.no_progress or args.quiet),
         workers=args.workers,
         cache_dir=None if args.no_cache else args.cache or default_cache_dir(),
@@ -612,7 +597,7 @@ def _cmd_render(args) -> int:
         audio, transcript = read_and_transcribe(args.audio)
     animation = render(
         audio, transcript, model=args.model, seed=args.seed,
-        intensity=args.intensity, velocity=args.velocity, fps=args.fps, tier=_tier(args.tier),
+        intensity=args.intensity, velocity=args.velocity, fps=args.fps, tier=args.tier,
         unknown_labels=args.unknown_labels, body=args.body,
     )
     from .export import save_outputs

@@ -27,6 +27,21 @@ class _Help(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpF
         return super()._get_help_string(action)
 
 
+def _tier_name_or_index(text: str):
+    """An argparse type for ``--tier``: a whole number is a 0-based index, anything else a name."""
+    return int(text) if text.lstrip("-").isdigit() else text
+
+
+def add_transcript_options(parser) -> None:
+    """``--tier`` and ``--unknown-labels``: how a command reads its transcripts (the
+    ``tier`` and ``unknown`` of :func:`laughsynth.io.transcripts.read_transcript`)."""
+    parser.add_argument("--tier", type=_tier_name_or_index, default=None,
+                        help="TextGrid tier name or 0-based index (default: the first interval "
+                        "tier)")
+    parser.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error",
+                        help="what to do with transcript labels no table knows")
+
+
 def _bounded(convert, low: float, high: float | None, what: str):
     """An argparse type: ``convert`` the text, then require low <= value (<= high)."""
 

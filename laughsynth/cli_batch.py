@@ -6,7 +6,16 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .cli_args import GRETA_FPS, _bounded, _fps, _Help, _path, _seed, _unit_float
+from .cli_args import (
+    GRETA_FPS,
+    _bounded,
+    _fps,
+    _Help,
+    _path,
+    _seed,
+    _unit_float,
+    add_transcript_options,
+)
 from .errors import InputError
 
 _BATCH_EXAMPLES = """examples:
@@ -60,11 +69,7 @@ def add_render_batch(sub) -> None:
                        help="the body model, as for 'laughsynth render'")
     batch.add_argument("--model", type=_path, default=None,
                        help="model bundle directory (default: the shipped default model)")
-    batch.add_argument("--tier", default=None,
-                       help="TextGrid tier name or 0-based index (default: the first interval "
-                       "tier)")
-    batch.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error",
-                       help="what to do with transcript labels no table knows")
+    add_transcript_options(batch)
     batch.add_argument("--format", type=_formats, default=None, metavar="LIST",
                        help="files to write per laugh, as for 'laughsynth render' "
                        "(default: fap,bap,wav)")
@@ -82,12 +87,9 @@ def cmd_render_batch(args) -> int:
     if args.output.exists() and not args.output.is_dir():
         raise InputError("OUTDIR is not a directory", args.output)
     items = collect_inputs(args.inputs, args.output)
-    tier = args.tier
-    if tier is not None and tier.lstrip("-").isdigit():
-        tier = int(tier)
     options = BatchOptions(
         seed=args.seed, fps=args.fps, intensity=args.intensity, velocity=args.velocity,
-        body=args.body, model=None if args.model is None else str(args.model), tier=tier,
+        body=args.body, model=None if args.model is None else str(args.model), tier=args.tier,
         unknown_labels=args.unknown_labels,
         formats=tuple(args.format or ("fap", "bap", "wav")),
     )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .cli_args import _fraction, _Help, _path, _seed
+from .cli_args import _fraction, _Help, _path, _seed, add_transcript_options
 from .errors import InputError
 
 #: Transcript files the transcriber writes, by suffix (lower case).
@@ -100,9 +100,7 @@ def add_train_transcriber(sub) -> None:
     train.add_argument("--held-out-from", type=_path, default=None, metavar="MODEL_DIR",
                        help="hold out the laughs a model bundle held out (its manifest's "
                        "provenance), e.g. models/default for the bootstrap corpus")
-    train.add_argument("--tier", default=None, help="TextGrid tier name or 0-based index")
-    train.add_argument("--unknown-labels", choices=("error", "vowel", "sil"), default="error",
-                       help="what to do with transcript labels no table knows")
+    add_transcript_options(train)
     train.set_defaults(func=_cmd_train_transcriber)
 
 
@@ -122,10 +120,6 @@ def _cmd_transcribe(args) -> int:
     return 0
 
 
-def _tier(text):
-    return int(text) if text is not None and text.lstrip("-").isdigit() else text
-
-
 def held_out_names(bundle_dir: Path) -> list[str]:
     """The held-out laugh names a model bundle's manifest records."""
     from .bundle import read_bundle
@@ -142,7 +136,7 @@ def _cmd_train_transcriber(args) -> int:
     held_out = None if args.held_out_from is None else held_out_names(args.held_out_from)
     report = train_transcriber(args.corpus, args.output, seed=args.seed,
                                held_out_fraction=args.held_out, held_out=held_out,
-                               tier=_tier(args.tier),
+                               tier=args.tier,
                                unknown_labels=args.unknown_labels)
     print(report.text())
     print(f"wrote {args.output}")

@@ -217,3 +217,18 @@ def test_every_commands_help_states_each_default_once_and_never_none(capsys):
         assert "(default: False)" not in text, name
         for option_help in re.split(r"\s(?=--?[a-z])", text):
             assert option_help.count("default:") <= 1, (name, option_help)
+
+
+def test_tier_is_taken_by_name_or_by_0_based_index(tmp_path, capsys):
+    textgrid = EXAMPLE / "laugh.TextGrid"
+    outputs = []
+    for tier in ("phonemes", "0"):
+        base = tmp_path / f"tier_{tier}"
+        assert main(["render", str(EXAMPLE / "laugh.wav"), "-t", str(textgrid), "--tier", tier,
+                     "-o", str(base), "-q"]) == 0
+        outputs.append(read_fap(base.with_suffix(".fap")).values)
+    np.testing.assert_array_equal(outputs[0], outputs[1])
+    # an index past the tiers is bad input, named in one line
+    assert main(["render", str(EXAMPLE / "laugh.wav"), "-t", str(textgrid), "--tier", "5",
+                 "-o", str(tmp_path / "none"), "-q"]) == 2
+    assert "laugh.TextGrid" in capsys.readouterr().err
