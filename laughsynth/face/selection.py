@@ -10,8 +10,8 @@ Costs of choosing candidate segment ``c`` for target phoneme ``t`` after segment
   tens to hundreds). A parameter that never moves gets scale 1 (it adds nothing anyway).
 
 The scaled frames are computed on a fine grid (:class:`_ExactFrames`: the nearest multiple of a
-power of two, about 1e-6 of a standard deviation for captured motion) on which every join's
-squared distance is an exact sum of integers in float64: however a matrix product orders or
+power of two, 2**-20 or about 1e-6 of a standard deviation for the shipped model) on which every
+join's squared distance is an exact sum of integers in float64: however a matrix product orders or
 splits its sums (its blocking, its threads, the position of the pair in the product), it gets
 the same bits. So a search chooses the same segments in a fresh process, in a batch worker with
 one BLAS thread and on a machine with sixteen cores.
@@ -310,25 +310,26 @@ class _StepCosts:
         cache = getattr(db, "selection_cache", None)
         self.frames = _ExactFrames.of(db)
         self.candidates = candidates
-        # the segments in use, without sorting the T x K candidates (np.unique would cost more
-        # than the table)
-        in_use = np.zeros(db.n_segments, dtype=bool)
-        in_use[candidates] = True
-        used = np.flatnonzero(in_use)
         self.table = None
+        # a kept table serves any search: every way gives a pair the same bits
         kept = None if cache is None else cache.get("join table")
-        if kept is None and (used.size > self.MAX_TABLE
-                             or used.size ** 2 > candidates.size * candidates.shape[1]):
-            return  # the blocks' own products cost less than a table
-        # (a kept table serves any search: every way gives a pair the same bits)
-        if kept is None and cache is not None and db.n_segments <= self.MAX_TABLE \
-                and db.n_segments ** 2 <= 2 * used.size ** 2:
-            # most segments are in use: the table of all of them, kept with the database, serves
-            # this search and every later one
-            kept = self._table(db, np.arange(db.n_segments))
-            for array in kept[:2]:
-                array.flags.writeable = False  # shared by every later search
-            cache["join table"] = kept
+        if kept is None:
+            # the segments in use, without sorting the T x K candidates (np.unique would cost
+            # more than the table)
+            in_use = np.zeros(db.n_segments, dtype=bool)
+            in_use[candidates] = True
+            used = np.flatnonzero(in_use)
+            if used.size > self.MAX_TABLE or \
+                    used.size ** 2 > candidates.size * candidates.shape[1]:
+                return  # the blocks' own products cost less than a table
+            if cache is not None and db.n_segments <= self.MAX_TABLE \
+                    and db.n_segments ** 2 <= 2 * used.size ** 2:
+                # most segments are in use: the table of all of them, kept with the database,
+                # serves this search and every later one
+                kept = self._table(db, np.arange(db.n_segments))
+                for array in kept[:2]:
+                    array.flags.writeable = False  # shared by every later search
+                cache["join table"] = kept
         table, position_of, n_table = kept if kept is not None else self._table(db, used)
         self.table = table if w_cont == 1.0 else table * w_cont
         self.n_used = n_table

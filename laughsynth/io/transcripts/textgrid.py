@@ -468,9 +468,10 @@ def read_textgrid(
     airflow = _airflow_tier(tiers, airflow_tier, index, path)
 
     records = []
+    tier_name = shown(phoneme_tier.name)
     for k, (start, end, label) in enumerate(phoneme_tier.entries, start=1):
         stated = None if airflow is None else airflow.at(0.5 * (start + end))
-        where = f"tier {shown(phoneme_tier.name)} interval {k} ({start:g}-{end:g} s)"
+        where = f"tier {tier_name} interval {k} ({start:g}-{end:g} s)"
         records.append(Record(start, end, label, where, stated))
     return build(records, path, extra_labels, unknown)
 
