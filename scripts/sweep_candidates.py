@@ -42,7 +42,7 @@ from measure_body import make_laughs  # noqa: E402
 from laughsynth import render  # noqa: E402
 from laughsynth.bundle import load_model  # noqa: E402
 from laughsynth.face.segments import class_indices  # noqa: E402
-from laughsynth.face.selection import select_units, selection_cost  # noqa: E402
+from laughsynth.face.selection import select_units  # noqa: E402
 from laughsynth.io.transcripts import read_transcript  # noqa: E402
 
 HEAD_FAPS = (48, 49, 50)
@@ -94,13 +94,10 @@ def main(argv=None) -> int:
                                           continuity_weight=options.continuity_weight,
                                           max_candidates=k, seed=seed)
                     mismatch = float(np.mean(np.abs(database.durations_s[chosen] - durations)))
-                    duration_part = options.duration_weight * mismatch * chosen.size
-                    total = selection_cost(database, chosen, durations,
-                                           duration_weight=options.duration_weight,
-                                           continuity_weight=options.continuity_weight)
-                    joins = max(chosen.size - 1, 1)
-                    join = (total - duration_part) / options.continuity_weight / joins \
-                        if options.continuity_weight > 0 else float("nan")
+                    # the scaled distance across each join (selection_cost's continuity term)
+                    join = float(np.mean(np.linalg.norm(
+                        database.end_frames[chosen[:-1]] - database.start_frames[chosen[1:]],
+                        axis=1)))
                     _, counts = np.unique(chosen, return_counts=True)
                     animation = render(audio, transcript_path, model=bundle, seed=seed)
                     ids, faps = animation.parameters("fap")
